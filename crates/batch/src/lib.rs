@@ -1,0 +1,1 @@
+//! rodwear-batch (to be written).

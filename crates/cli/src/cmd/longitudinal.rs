@@ -1,0 +1,19 @@
+//! `rodwear longitudinal` (to be written).
+
+use std::path::PathBuf;
+
+use crate::error::CliError;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Well folder or its well.toml.
+    pub well: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+}
+
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let _ = (&args.well, &args.out);
+    Err(CliError::Failed("`rodwear longitudinal` is not implemented yet".into()))
+}

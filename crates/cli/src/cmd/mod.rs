@@ -1,0 +1,7 @@
+//! One module per subcommand.
+
+pub mod batch;
+pub mod longitudinal;
+pub mod report;
+pub mod simulate;
+pub mod trajectory;

@@ -1,0 +1,51 @@
+//! `rodwear`: sucker-rod / tubing wear prediction for directional wells.
+
+mod cmd;
+mod error;
+mod output;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use crate::error::CliError;
+
+#[derive(Parser)]
+#[command(name = "rodwear", version, about = "Where and how fast sucker rods wear holes in the tubing of directional wells")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Borehole trajectory from the survey: positions, dogleg severity, curvature, torsion.
+    Trajectory(cmd::trajectory::Args),
+    /// Longitudinal model: pumping-unit motion, wave equation, dynamometer cards.
+    Longitudinal(cmd::longitudinal::Args),
+    /// Transverse vibration models 1-3 with rod-tubing contact.
+    Simulate(cmd::simulate::Args),
+    /// The annual wear-life report for one or more wells.
+    Report(cmd::report::Args),
+    /// Multi-run batches over many wells.
+    Batch(cmd::batch::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result: Result<(), CliError> = match &cli.command {
+        Command::Trajectory(a) => cmd::trajectory::run(a),
+        Command::Longitudinal(a) => cmd::longitudinal::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Report(a) => cmd::report::run(a),
+        Command::Batch(a) => cmd::batch::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! rodwear-plot (to be written).

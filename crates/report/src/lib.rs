@@ -1,0 +1,1 @@
+//! rodwear-report (to be written).

@@ -1,0 +1,1 @@
+//! rodwear-sim (to be written).

@@ -1,0 +1,1 @@
+//! rodwear-transverse (to be written).

@@ -1,0 +1,1 @@
+//! rodwear-wear (to be written).
