@@ -270,3 +270,24 @@ pub struct WearSettings {
     /// Side load per coupling above which rod guides are recommended, N. Default 200 lbf.
     pub guide_threshold: f64,
 }
+
+/// What touches the tubing at a transverse node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ContactBody {
+    /// Rod body, radius r_r.
+    Rod,
+    /// Coupling at a rod joint, radius r_c.
+    Coupling,
+    /// Rod guide, radius of the guide.
+    Guide,
+}
+
+impl ContactBody {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ContactBody::Rod => "rod",
+            ContactBody::Coupling => "coupling",
+            ContactBody::Guide => "guide",
+        }
+    }
+}
