@@ -606,6 +606,7 @@ impl Heatmap {
         };
         let (vmin, vmax) = range(self.values.iter().copied()).unwrap_or((0.0, 1.0));
         let nx = self.x.len();
+        out.push_str("<g shape-rendering=\"crispEdges\">\n");
         for iy in 0..self.y.len() {
             let (ya, yb) = (f.py(ye[iy]), f.py(ye[iy + 1]));
             for ix in 0..nx {
@@ -627,6 +628,7 @@ impl Heatmap {
                 );
             }
         }
+        out.push_str("</g>\n");
         draw_axes(&mut out, &f, &self.x_label, &self.y_label, false);
         // Colour bar.
         let bx = f.left + f.width + 18.0;
