@@ -53,7 +53,8 @@ pub struct ContactNode {
     pub x: f64,
     pub body: ContactBody,
     /// Length of rod this node stands for (tributary length), m; for a coupling or guide
-    /// node, the length of the coupling or guide.
+    /// node, the length of the coupling or guide. Whatever the choice, the contract is that
+    /// `ContactFrame::force_per_length[i] * length` is the node's contact force, N.
     pub length: f64,
     /// Radius of the body touching the tubing, m.
     pub radius: f64,
@@ -218,6 +219,8 @@ pub struct WearAccumulator {
     node_contact_time: Vec<f64>,
     node_max_force: Vec<f64>,
     node_max_time: Vec<f64>,
+    /// Sum of md x dt per node (for the time-mean MD), m s.
+    node_md_time: Vec<f64>,
     observed_time: f64,
     steps: u64,
     work_outside_grid: f64,
@@ -290,6 +293,7 @@ impl WearAccumulator {
             node_contact_time: vec![0.0; n],
             node_max_force: vec![0.0; n],
             node_max_time: vec![0.0; n],
+            node_md_time: vec![0.0; n],
             observed_time: 0.0,
             steps: 0,
             work_outside_grid: 0.0,
@@ -331,6 +335,9 @@ impl WearAccumulator {
             .min(frame.angle_from_high_side.len())
             .min(frame.axial_velocity.len());
         for i in 0..n {
+            if frame.md[i].is_finite() {
+                self.node_md_time[i] += frame.md[i] * dt;
+            }
             let q = frame.force_per_length[i];
             if q == 0.0 {
                 continue;
@@ -504,6 +511,11 @@ impl WearAccumulator {
                 let lateral_area = PI * 2.0 * n.radius * n.length;
                 NodeWear {
                     x: n.x,
+                    mean_md: if self.observed_time > 0.0 {
+                        self.node_md_time[i] / self.observed_time
+                    } else {
+                        n.x
+                    },
                     body: n.body,
                     length: n.length,
                     radius: n.radius,
@@ -648,7 +660,10 @@ impl BinWear {
 /// Contact statistics and wear of one node (over the observed time).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NodeWear {
+    /// Rod coordinate, m.
     pub x: f64,
+    /// Time-mean MD of the node over the observed frames, m.
+    pub mean_md: f64,
     pub body: ContactBody,
     pub length: f64,
     pub radius: f64,

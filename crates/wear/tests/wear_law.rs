@@ -159,6 +159,12 @@ fn constant_side_load_over_known_stroke_matches_closed_form_depth_and_life() {
     assert!(
         res.bins[998].area_per_year.abs() < 1e-300 && res.bins[1013].area_per_year.abs() < 1e-300
     );
+    // Time-mean MD of a harmonic stroke: its middle.
+    assert!(
+        (res.nodes[0].mean_md - 503.0).abs() < 1e-6,
+        "{}",
+        res.nodes[0].mean_md
+    );
     let crit = res.critical.as_ref().unwrap();
     assert!(crit.md > 500.0 && crit.md < 506.0);
     assert!(
