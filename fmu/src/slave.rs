@@ -1,0 +1,620 @@
+//! The co-simulation slave in plain Rust: the FMI 2.0 state machine, parameters, the input
+//! hold, time keeping and the model. The C layer ([`crate::api`]) checks pointers, catches
+//! panics, logs and turns the `Result`s into `fmi2Status`.
+
+use std::ffi::CString;
+use std::path::PathBuf;
+
+use crate::model::{self, CoSimModel, Drive, ModelConfig, ModelError, Outputs};
+use crate::variables::{self, Causality, VarId, VarSpec, VarType};
+
+/// States of the FMI 2.0 co-simulation state machine (section 4.2.4 of the standard).
+/// `stepInProgress` never occurs: `fmi2DoStep` always completes before it returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl State {
+    /// Bit of this state in a [`StateMask`].
+    pub const fn bit(self) -> u16 {
+        1 << (self as u16)
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "instantiated",
+            State::InitializationMode => "initializationMode",
+            State::StepComplete => "stepComplete",
+            State::StepFailed => "stepFailed",
+            State::StepCanceled => "stepCanceled",
+            State::Terminated => "terminated",
+            State::Error => "error",
+            State::Fatal => "fatal",
+        }
+    }
+}
+
+/// A set of states, as bits of [`State::bit`].
+pub type StateMask = u16;
+
+/// Errors of FMI calls. Each becomes `fmi2Error` and one logged message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FmuError {
+    #[error("{function}: illegal call sequence: not allowed in state {}", .state.name())]
+    IllegalCall {
+        function: &'static str,
+        state: State,
+    },
+    #[error("{function}: {argument} is a null pointer")]
+    NullPointer {
+        function: &'static str,
+        argument: &'static str,
+    },
+    #[error("{function}: no {ty} variable has value reference {vr}")]
+    UnknownValueReference {
+        function: &'static str,
+        ty: &'static str,
+        vr: u32,
+    },
+    #[error("{name} ({causality}) cannot be set in state {}", .state.name())]
+    NotSettable {
+        name: String,
+        causality: &'static str,
+        state: State,
+    },
+    #[error("{name} = {value}: {reason}")]
+    InvalidValue {
+        name: String,
+        value: String,
+        reason: &'static str,
+    },
+    #[error("fmi2DoStep: communicationStepSize {step} s must be positive and finite")]
+    BadStepSize { step: f64 },
+    #[error(
+        "fmi2DoStep: currentCommunicationPoint {given} s differs from the FMU's time {expected} s"
+    )]
+    TimeMismatch { given: f64, expected: f64 },
+    #[error("{function}: {what} is not supported by this FMU")]
+    Unsupported {
+        function: &'static str,
+        what: &'static str,
+    },
+    #[error("{function}: unknown log category \"{category}\"")]
+    UnknownLogCategory {
+        function: &'static str,
+        category: String,
+    },
+    #[error("the default well needs the FMU's resources folder, but fmi2Instantiate got no file:// resource location")]
+    NoResourceLocation,
+    #[error("{0}")]
+    Model(#[from] ModelError),
+}
+
+/// Parameter values, defaults from the start values of the variable table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    /// Kept as a C string so `fmi2GetString` can hand out a pointer that stays valid until
+    /// the parameter is set again, the instance is reset or freed.
+    pub well: CString,
+    pub model: i32,
+    pub node_spacing: f64,
+    pub use_internal_unit: bool,
+}
+
+fn start(id: VarId) -> &'static str {
+    variables::spec(id).start.unwrap_or("")
+}
+
+impl Params {
+    /// The start values of [`variables::VARIABLES`].
+    pub fn from_start_values() -> Self {
+        Params {
+            well: CString::new(start(VarId::Well)).unwrap_or_default(),
+            model: start(VarId::Model).parse().unwrap_or(-1),
+            node_spacing: start(VarId::NodeSpacing).parse().unwrap_or(f64::NAN),
+            use_internal_unit: start(VarId::UseInternalUnit) == "true",
+        }
+    }
+}
+
+/// The input `polished_rod_position` and how it is held over a communication step.
+///
+/// First-order hold, extrapolated: over the step from `t` to `t + h` the polished rod moves at
+/// constant speed from where it is to `u(t) + u'(t) h`, where `u(t)` is the value set before
+/// `fmi2DoStep` and `u'(t)` is the derivative set with `fmi2SetRealInputDerivatives`
+/// (order 1), or, without one, the slope from the previous communication point's value. The
+/// rod's position stays continuous and does not lag the master's signal; for a smooth
+/// signal the position error at the end of a step is O(h^2 u'').
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputHold {
+    pub value: f64,
+    pub derivative: Option<f64>,
+    /// (time, value) at the previous communication point.
+    pub previous: Option<(f64, f64)>,
+}
+
+impl InputHold {
+    fn new() -> Self {
+        InputHold {
+            value: start(VarId::PolishedRodPosition).parse().unwrap_or(0.0),
+            derivative: None,
+            previous: None,
+        }
+    }
+
+    /// The position the rod reaches at `t + h`.
+    fn target(&self, t: f64, h: f64) -> f64 {
+        let slope = self.derivative.unwrap_or_else(|| match self.previous {
+            Some((tp, up)) if t > tp => (self.value - up) / (t - tp),
+            _ => 0.0,
+        });
+        self.value + slope * h
+    }
+}
+
+/// A value read or written through the API.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value<'a> {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(&'a std::ffi::CStr),
+}
+
+/// Messages the slave wants logged (category, text) in addition to errors.
+pub type Events = Vec<(&'static str, String)>;
+
+/// The co-simulation slave.
+pub struct Slave {
+    pub state: State,
+    resource_dir: Option<PathBuf>,
+    params: Params,
+    input: InputHold,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    model: Option<Box<dyn CoSimModel>>,
+    outputs: Outputs,
+    /// Informational messages since the last drain.
+    pub events: Events,
+}
+
+impl Clone for Slave {
+    fn clone(&self) -> Self {
+        Slave {
+            state: self.state,
+            resource_dir: self.resource_dir.clone(),
+            params: self.params.clone(),
+            input: self.input.clone(),
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            time: self.time,
+            model: self.model.as_ref().map(|m| m.clone_box()),
+            outputs: self.outputs.clone(),
+            events: Vec::new(),
+        }
+    }
+}
+
+impl Slave {
+    /// A freshly instantiated slave. `resource_dir` is the FMU's resources folder.
+    pub fn new(resource_dir: Option<PathBuf>) -> Self {
+        Slave {
+            state: State::Instantiated,
+            resource_dir,
+            params: Params::from_start_values(),
+            input: InputHold::new(),
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            model: None,
+            outputs: Outputs::default(),
+            events: Vec::new(),
+        }
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// fmi2Reset: back to the state right after fmi2Instantiate, start values included.
+    pub fn reset(&mut self) {
+        let resources = self.resource_dir.take();
+        *self = Slave::new(resources);
+        self.events
+            .push(("logEvents", "reset to the instantiated state".into()));
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<(), FmuError> {
+        if !start_time.is_finite() {
+            return Err(FmuError::InvalidValue {
+                name: "startTime".into(),
+                value: start_time.to_string(),
+                reason: "must be finite",
+            });
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(FmuError::InvalidValue {
+                    name: "stopTime".into(),
+                    value: stop.to_string(),
+                    reason: "must be finite and not before startTime",
+                });
+            }
+        }
+        self.start_time = start_time;
+        self.stop_time = stop_time;
+        self.time = start_time;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) {
+        self.state = State::InitializationMode;
+    }
+
+    /// The resolved well path: the parameter, or the shipped paper example when empty.
+    pub fn well_path(&self) -> Result<PathBuf, FmuError> {
+        let bytes = self.params.well.as_bytes();
+        if bytes.is_empty() {
+            return self
+                .resource_dir
+                .as_ref()
+                .map(|d| d.join("paper-example"))
+                .ok_or(FmuError::NoResourceLocation);
+        }
+        Ok(path_from_bytes(bytes))
+    }
+
+    fn config(&self) -> Result<ModelConfig, FmuError> {
+        Ok(ModelConfig {
+            well: self.well_path()?,
+            model: self.params.model,
+            node_spacing: self.params.node_spacing,
+            use_internal_unit: self.params.use_internal_unit,
+        })
+    }
+
+    /// Build the model from the parameters if that has not been done since they last changed.
+    fn ensure_model(&mut self) -> Result<(), FmuError> {
+        if self.model.is_none() {
+            let config = self.config()?;
+            let built = model::build(&config)?;
+            self.outputs = built.outputs();
+            self.model = Some(built);
+            self.events.push((
+                "logEvents",
+                format!(
+                    "well {} loaded: model {}, node spacing {} m, {}",
+                    config.well.display(),
+                    config.model,
+                    config.node_spacing,
+                    if config.use_internal_unit {
+                        "internal pumping unit"
+                    } else {
+                        "driven by input polished_rod_position"
+                    }
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), FmuError> {
+        self.ensure_model()?;
+        self.input.previous = None;
+        self.state = State::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) {
+        self.state = State::Terminated;
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(FmuError::BadStepSize { step: h });
+        }
+        let tolerance = 1e-9 * self.time.abs().max(1.0);
+        if !t.is_finite() || (t - self.time).abs() > tolerance {
+            return Err(FmuError::TimeMismatch {
+                given: t,
+                expected: self.time,
+            });
+        }
+        let drive = if self.params.use_internal_unit {
+            Drive::Internal
+        } else {
+            Drive::PolishedRod {
+                position_m: self.input.target(t, h),
+            }
+        };
+        let model = self.model.as_mut().ok_or(FmuError::IllegalCall {
+            function: "fmi2DoStep",
+            state: self.state,
+        })?;
+        if let Err(e) = model.step(h, drive) {
+            self.state = State::StepFailed;
+            return Err(e.into());
+        }
+        self.outputs = model.outputs();
+        self.input.previous = Some((t, self.input.value));
+        self.time = t + h;
+        Ok(())
+    }
+
+    fn check_settable(&self, spec: &VarSpec, name: String) -> Result<(), FmuError> {
+        let ok = match spec.causality {
+            Causality::Parameter => {
+                matches!(self.state, State::Instantiated | State::InitializationMode)
+            }
+            Causality::Input => matches!(
+                self.state,
+                State::Instantiated | State::InitializationMode | State::StepComplete
+            ),
+            Causality::Output | Causality::CalculatedParameter => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(FmuError::NotSettable {
+                name,
+                causality: spec.causality.as_str(),
+                state: self.state,
+            })
+        }
+    }
+
+    /// Set one variable.
+    pub fn set(
+        &mut self,
+        function: &'static str,
+        ty: VarType,
+        vr: u32,
+        value: Value<'_>,
+    ) -> Result<(), FmuError> {
+        let (spec, element) = variables::lookup(vr, ty).ok_or(FmuError::UnknownValueReference {
+            function,
+            ty: ty.xml_element(),
+            vr,
+        })?;
+        let name = element_name(spec, element);
+        self.check_settable(spec, name.clone())?;
+        let invalid = |value: String, reason| FmuError::InvalidValue {
+            name: name.clone(),
+            value,
+            reason,
+        };
+        match (spec.id, value) {
+            (VarId::Well, Value::String(s)) => self.params.well = s.to_owned(),
+            (VarId::Model, Value::Integer(m)) => {
+                if !(1..=3).contains(&m) {
+                    return Err(invalid(
+                        m.to_string(),
+                        "the transverse model must be 1, 2 or 3",
+                    ));
+                }
+                self.params.model = m;
+            }
+            (VarId::NodeSpacing, Value::Real(x)) => {
+                if !(x.is_finite() && x > 0.0) {
+                    return Err(invalid(x.to_string(), "must be positive and finite"));
+                }
+                self.params.node_spacing = x;
+            }
+            (VarId::UseInternalUnit, Value::Boolean(b)) => self.params.use_internal_unit = b,
+            (VarId::PolishedRodPosition, Value::Real(x)) => {
+                if !x.is_finite() {
+                    return Err(invalid(x.to_string(), "must be finite"));
+                }
+                self.input.value = x;
+                self.input.derivative = None;
+                return Ok(());
+            }
+            _ => {
+                return Err(FmuError::UnknownValueReference {
+                    function,
+                    ty: ty.xml_element(),
+                    vr,
+                })
+            }
+        }
+        // a parameter changed: the model is built again from the new values
+        self.model = None;
+        Ok(())
+    }
+
+    /// Read one variable. In initialisation mode, reading a calculated variable builds the
+    /// model from the parameters set so far.
+    pub fn get(
+        &mut self,
+        function: &'static str,
+        ty: VarType,
+        vr: u32,
+    ) -> Result<Value<'_>, FmuError> {
+        let (spec, element) = variables::lookup(vr, ty).ok_or(FmuError::UnknownValueReference {
+            function,
+            ty: ty.xml_element(),
+            vr,
+        })?;
+        let calculated = matches!(
+            spec.causality,
+            Causality::Output | Causality::CalculatedParameter
+        );
+        if calculated && self.state == State::InitializationMode {
+            self.ensure_model()?;
+        }
+        let o = &self.outputs;
+        Ok(match spec.id {
+            VarId::Well => Value::String(self.params.well.as_c_str()),
+            VarId::Model => Value::Integer(self.params.model),
+            VarId::NodeSpacing => Value::Real(self.params.node_spacing),
+            VarId::UseInternalUnit => Value::Boolean(self.params.use_internal_unit),
+            VarId::PolishedRodPosition => Value::Real(self.input.value),
+            VarId::PolishedRodDisplacement => Value::Real(o.polished_rod_displacement),
+            VarId::PolishedRodLoad => Value::Real(o.polished_rod_load),
+            VarId::PumpPosition => Value::Real(o.pump_position),
+            VarId::PumpLoad => Value::Real(o.pump_load),
+            VarId::MaxContactForce => Value::Real(o.max_contact_force),
+            VarId::MaxContactMd => Value::Real(o.max_contact_md),
+            VarId::CouplingsInContact => Value::Integer(o.couplings_in_contact),
+            VarId::TubingWearDepthMax => Value::Real(o.tubing_wear_depth_max),
+            VarId::ContactBinLength => Value::Real(o.contact_bin_length),
+            VarId::ContactForce => {
+                Value::Real(o.contact_force.get(element).copied().unwrap_or(f64::NAN))
+            }
+        })
+    }
+
+    /// fmi2SetRealInputDerivatives: only order 1 of the one input.
+    pub fn set_input_derivative(
+        &mut self,
+        vr: u32,
+        order: i32,
+        value: f64,
+    ) -> Result<(), FmuError> {
+        let function = "fmi2SetRealInputDerivatives";
+        let (spec, _) =
+            variables::lookup(vr, VarType::Real).ok_or(FmuError::UnknownValueReference {
+                function,
+                ty: "Real",
+                vr,
+            })?;
+        if spec.id != VarId::PolishedRodPosition {
+            return Err(FmuError::InvalidValue {
+                name: spec.name.into(),
+                value: value.to_string(),
+                reason: "only the input polished_rod_position takes derivatives",
+            });
+        }
+        if order != 1 {
+            return Err(FmuError::Unsupported {
+                function,
+                what: "an input derivative of order other than 1",
+            });
+        }
+        if !value.is_finite() {
+            return Err(FmuError::InvalidValue {
+                name: "der(polished_rod_position)".into(),
+                value: value.to_string(),
+                reason: "must be finite",
+            });
+        }
+        self.input.derivative = Some(value);
+        Ok(())
+    }
+}
+
+/// `name` or `name[i]` (1-based) of an element.
+pub fn element_name(spec: &VarSpec, element: usize) -> String {
+    if spec.count == 1 {
+        spec.name.to_string()
+    } else {
+        format!("{}[{}]", spec.name, element + 1)
+    }
+}
+
+#[cfg(unix)]
+fn path_from_bytes(bytes: &[u8]) -> PathBuf {
+    use std::os::unix::ffi::OsStrExt;
+    PathBuf::from(std::ffi::OsStr::from_bytes(bytes))
+}
+
+#[cfg(not(unix))]
+fn path_from_bytes(bytes: &[u8]) -> PathBuf {
+    PathBuf::from(String::from_utf8_lossy(bytes).into_owned())
+}
+
+/// The folder of a `file:` URI (`file:///abs`, `file:/abs`, `file://localhost/abs`),
+/// percent-decoded. Other schemes: `None`.
+pub fn path_from_file_uri(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let path = if let Some(after) = rest.strip_prefix("//") {
+        // authority: empty or localhost
+        let slash = after.find('/')?;
+        let host = &after[..slash];
+        if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+            return None;
+        }
+        &after[slash..]
+    } else {
+        rest
+    };
+    let bytes = path.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    Some(path_from_bytes(&out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn start_values_parse() {
+        let p = Params::from_start_values();
+        assert_eq!(p.model, 1);
+        assert!((p.node_spacing - 0.5).abs() < 1e-15);
+        assert!(p.use_internal_unit);
+        assert!(p.well.as_bytes().is_empty());
+    }
+
+    #[test]
+    fn file_uris() {
+        assert_eq!(
+            path_from_file_uri("file:///a/b%20c/res"),
+            Some(PathBuf::from("/a/b c/res"))
+        );
+        assert_eq!(path_from_file_uri("file:/a/b"), Some(PathBuf::from("/a/b")));
+        assert_eq!(
+            path_from_file_uri("file://localhost/a"),
+            Some(PathBuf::from("/a"))
+        );
+        assert_eq!(path_from_file_uri("file://host/a"), None);
+        assert_eq!(path_from_file_uri("http://x/a"), None);
+        assert_eq!(
+            path_from_file_uri("file:///a%2"),
+            Some(PathBuf::from("/a%2"))
+        );
+    }
+
+    #[test]
+    fn input_hold_extrapolates_without_lag() {
+        let mut hold = InputHold::new();
+        hold.value = 1.0;
+        assert!(
+            (hold.target(0.0, 0.1) - 1.0).abs() < 1e-15,
+            "no history: hold"
+        );
+        hold.previous = Some((0.0, 1.0));
+        hold.value = 1.5;
+        // slope 5 m/s from the previous sample
+        assert!((hold.target(0.1, 0.1) - 2.0).abs() < 1e-12);
+        hold.derivative = Some(-1.0);
+        assert!((hold.target(0.1, 0.1) - 1.4).abs() < 1e-12);
+    }
+}

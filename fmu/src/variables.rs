@@ -1,0 +1,448 @@
+//! The FMU's variables: one table, [`VARIABLES`], read by the C API (value references, types,
+//! which calls may set what) and by the modelDescription.xml writer, so the two cannot drift.
+//!
+//! Value references are unique over all types (FMI 2.0 only needs them unique per type).
+//! Array variables (`contact_force`) are expanded into structured scalar names
+//! `contact_force[1]` ... `contact_force[N]` with consecutive value references.
+
+/// Number of measured-depth bins of the `contact_force[i]` outputs.
+///
+/// Bin `i` (1-based) covers MD `[(i-1) L / N, i L / N)` with `L` the rod-string length (the
+/// pump's MD at the bottom of the stroke) and `N = CONTACT_BINS`; the last bin is closed at `L`.
+/// Its value is the contact force per length averaged over the bin: the sum over the
+/// transverse nodes whose current MD falls in the bin of (contact force per length x node
+/// length), divided by the bin length `L / N` (N/m). The bin length is the calculated
+/// parameter `contact_bin_length`.
+pub const CONTACT_BINS: usize = 20;
+
+/// FMI 2.0 base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    pub fn xml_element(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// FMI 2.0 causality (the subset this FMU uses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// FMI 2.0 variability (the subset this FMU uses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI 2.0 `initial` attribute. Inputs carry no `initial` attribute (they have a start value).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+    /// Attribute left out (inputs).
+    Unspecified,
+}
+
+impl Initial {
+    pub fn as_str(self) -> Option<&'static str> {
+        match self {
+            Initial::Exact => Some("exact"),
+            Initial::Calculated => Some("calculated"),
+            Initial::Unspecified => None,
+        }
+    }
+}
+
+/// What a variable is, for the code that reads and writes it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarId {
+    Well,
+    Model,
+    NodeSpacing,
+    UseInternalUnit,
+    PolishedRodPosition,
+    PolishedRodDisplacement,
+    PolishedRodLoad,
+    PumpPosition,
+    PumpLoad,
+    MaxContactForce,
+    MaxContactMd,
+    CouplingsInContact,
+    TubingWearDepthMax,
+    ContactBinLength,
+    ContactForce,
+}
+
+/// One row of the variable table. `count > 1` makes an array expanded to `name[1]..name[count]`
+/// with value references `vr .. vr + count - 1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VarSpec {
+    pub id: VarId,
+    pub name: &'static str,
+    pub vr: u32,
+    pub count: usize,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Initial,
+    /// Start value as written into the XML and parsed for the instance's defaults.
+    pub start: Option<&'static str>,
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+}
+
+const fn var(
+    id: VarId,
+    name: &'static str,
+    vr: u32,
+    ty: VarType,
+    causality: Causality,
+    variability: Variability,
+    initial: Initial,
+    start: Option<&'static str>,
+    unit: Option<&'static str>,
+    description: &'static str,
+) -> VarSpec {
+    VarSpec {
+        id,
+        name,
+        vr,
+        count: 1,
+        ty,
+        causality,
+        variability,
+        initial,
+        start,
+        unit,
+        description,
+    }
+}
+
+const fn output(
+    id: VarId,
+    name: &'static str,
+    vr: u32,
+    unit: &'static str,
+    d: &'static str,
+) -> VarSpec {
+    var(
+        id,
+        name,
+        vr,
+        VarType::Real,
+        Causality::Output,
+        Variability::Continuous,
+        Initial::Calculated,
+        None,
+        Some(unit),
+        d,
+    )
+}
+
+/// The variable table, in modelDescription.xml order.
+pub const VARIABLES: &[VarSpec] = &[
+    var(
+        VarId::Well,
+        "well",
+        0,
+        VarType::String,
+        Causality::Parameter,
+        Variability::Fixed,
+        Initial::Exact,
+        Some(""),
+        None,
+        "Well folder (well.toml + survey.csv) or its well.toml; empty: the paper-example well \
+         shipped in the FMU's resources/paper-example",
+    ),
+    var(
+        VarId::Model,
+        "model",
+        1,
+        VarType::Integer,
+        Causality::Parameter,
+        Variability::Fixed,
+        Initial::Exact,
+        Some("1"),
+        None,
+        "Transverse model of the seed paper: 1, 2 or 3 (overrides [transverse] model of well.toml)",
+    ),
+    var(
+        VarId::NodeSpacing,
+        "node_spacing",
+        2,
+        VarType::Real,
+        Causality::Parameter,
+        Variability::Fixed,
+        Initial::Exact,
+        Some("0.5"),
+        Some("m"),
+        "Target transverse node spacing (overrides [transverse] node_spacing of well.toml)",
+    ),
+    var(
+        VarId::UseInternalUnit,
+        "use_internal_unit",
+        3,
+        VarType::Boolean,
+        Causality::Parameter,
+        Variability::Fixed,
+        Initial::Exact,
+        Some("true"),
+        None,
+        "true: the well's own pumping-unit model moves the polished rod; false: the input \
+         polished_rod_position does",
+    ),
+    var(
+        VarId::PolishedRodPosition,
+        "polished_rod_position",
+        4,
+        VarType::Real,
+        Causality::Input,
+        Variability::Continuous,
+        Initial::Unspecified,
+        Some("0"),
+        Some("m"),
+        "Polished-rod position, positive down from the top of the stroke (used when \
+         use_internal_unit = false); first-order hold, see the crate docs",
+    ),
+    output(
+        VarId::PolishedRodDisplacement,
+        "polished_rod_displacement",
+        5,
+        "m",
+        "Polished-rod position the model used, positive down from the top of the stroke",
+    ),
+    output(
+        VarId::PolishedRodLoad,
+        "polished_rod_load",
+        6,
+        "N",
+        "Polished-rod load (tension positive)",
+    ),
+    output(
+        VarId::PumpPosition,
+        "pump_position",
+        7,
+        "m",
+        "Pump plunger position, positive down from its top position",
+    ),
+    output(
+        VarId::PumpLoad,
+        "pump_load",
+        8,
+        "N",
+        "Axial load on the bottom of the rod string (tension positive)",
+    ),
+    output(
+        VarId::MaxContactForce,
+        "max_contact_force",
+        9,
+        "N/m",
+        "Largest rod-tubing contact force per length over all nodes at this instant",
+    ),
+    output(
+        VarId::MaxContactMd,
+        "max_contact_md",
+        10,
+        "m",
+        "Measured depth of the node carrying max_contact_force (0 when no node is in contact)",
+    ),
+    var(
+        VarId::CouplingsInContact,
+        "couplings_in_contact",
+        11,
+        VarType::Integer,
+        Causality::Output,
+        Variability::Discrete,
+        Initial::Calculated,
+        None,
+        None,
+        "Number of coupling nodes touching the tubing at this instant",
+    ),
+    output(
+        VarId::TubingWearDepthMax,
+        "tubing_wear_depth_max",
+        12,
+        "m",
+        "Tubing wear groove depth accumulated since the start of the run, at its deepest point",
+    ),
+    var(
+        VarId::ContactBinLength,
+        "contact_bin_length",
+        13,
+        VarType::Real,
+        Causality::CalculatedParameter,
+        Variability::Fixed,
+        Initial::Calculated,
+        None,
+        Some("m"),
+        "Length of each contact_force[i] MD bin: rod-string length / number of bins; bin i \
+         covers MD [(i-1), i) x contact_bin_length",
+    ),
+    VarSpec {
+        count: CONTACT_BINS,
+        ..output(
+            VarId::ContactForce,
+            "contact_force",
+            100,
+            "N/m",
+            "Contact force per length averaged over MD bin i (sum of node force x node length \
+             over the nodes in the bin, divided by contact_bin_length)",
+        )
+    },
+];
+
+/// One scalar variable after array expansion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarVariable {
+    pub spec: &'static VarSpec,
+    /// 0-based element index within an array (0 for scalars).
+    pub element: usize,
+    /// Structured name (`contact_force[3]` for arrays).
+    pub name: String,
+    pub vr: u32,
+}
+
+/// All scalar variables in XML order (arrays expanded).
+pub fn scalar_variables() -> Vec<ScalarVariable> {
+    let mut out = Vec::new();
+    for spec in VARIABLES {
+        for element in 0..spec.count {
+            let name = if spec.count == 1 {
+                spec.name.to_string()
+            } else {
+                format!("{}[{}]", spec.name, element + 1)
+            };
+            out.push(ScalarVariable {
+                spec,
+                element,
+                name,
+                vr: spec.vr + element as u32,
+            });
+        }
+    }
+    out
+}
+
+/// The table row and element index for a value reference of the given type.
+pub fn lookup(vr: u32, ty: VarType) -> Option<(&'static VarSpec, usize)> {
+    VARIABLES.iter().find_map(|spec| {
+        let count = spec.count as u32;
+        (spec.ty == ty && vr >= spec.vr && vr - spec.vr < count)
+            .then(|| (spec, (vr - spec.vr) as usize))
+    })
+}
+
+/// The table row for a variable id (every id has exactly one row).
+pub fn spec(id: VarId) -> &'static VarSpec {
+    // The table is a constant that lists every VarId; a test checks it.
+    VARIABLES
+        .iter()
+        .find(|s| s.id == id)
+        .unwrap_or(&VARIABLES[0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_and_names_are_unique() {
+        let vars = scalar_variables();
+        for (i, a) in vars.iter().enumerate() {
+            for b in &vars[i + 1..] {
+                assert_ne!(a.vr, b.vr, "{} and {}", a.name, b.name);
+                assert_ne!(a.name, b.name);
+            }
+        }
+        assert_eq!(vars.len(), VARIABLES.len() - 1 + CONTACT_BINS);
+    }
+
+    #[test]
+    fn every_id_has_its_own_row_and_lookup_round_trips() {
+        let ids = [
+            VarId::Well,
+            VarId::Model,
+            VarId::NodeSpacing,
+            VarId::UseInternalUnit,
+            VarId::PolishedRodPosition,
+            VarId::PolishedRodDisplacement,
+            VarId::PolishedRodLoad,
+            VarId::PumpPosition,
+            VarId::PumpLoad,
+            VarId::MaxContactForce,
+            VarId::MaxContactMd,
+            VarId::CouplingsInContact,
+            VarId::TubingWearDepthMax,
+            VarId::ContactBinLength,
+            VarId::ContactForce,
+        ];
+        assert_eq!(ids.len(), VARIABLES.len());
+        for id in ids {
+            assert_eq!(VARIABLES.iter().filter(|s| s.id == id).count(), 1);
+            assert_eq!(spec(id).id, id);
+        }
+        for v in scalar_variables() {
+            let (s, e) = lookup(v.vr, v.spec.ty).expect("lookup");
+            assert_eq!((s.id, e), (v.spec.id, v.element));
+            // a value reference of another type is not found
+            let other = if v.spec.ty == VarType::Real {
+                VarType::Integer
+            } else {
+                VarType::Real
+            };
+            assert!(lookup(v.vr, other).is_none());
+        }
+    }
+
+    #[test]
+    fn inputs_and_parameters_have_start_values_outputs_do_not() {
+        for s in VARIABLES {
+            match s.causality {
+                Causality::Parameter | Causality::Input => assert!(s.start.is_some(), "{}", s.name),
+                Causality::Output | Causality::CalculatedParameter => {
+                    assert!(s.start.is_none(), "{}", s.name);
+                    assert_eq!(s.initial, Initial::Calculated);
+                }
+            }
+        }
+    }
+}
