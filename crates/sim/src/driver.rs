@@ -1,0 +1,597 @@
+//! The driver loop and its observers.
+
+use std::time::Instant;
+
+use rodwear_longitudinal::AxialSnapshot;
+use rodwear_transverse::stats::{
+    std_of_difference, ContactMapRecorder, CycleTable, MonitorRecorder, MonitorTable,
+    NodeStatsRecorder, SnapshotRecorder, SnapshotTable,
+};
+use rodwear_transverse::{
+    GeometryTable, Mesh, NodalAxial, StepFrame, TransverseParams, TransverseSolver,
+};
+use rodwear_wear::{ContactFrame, ContactNode, TubingGrid, WearAccumulator};
+use rodwear_well::{ContactBody, ContactForceRule, TransverseModel, Well};
+
+use crate::error::SimError;
+use crate::result::{
+    ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, RunResult, SideLoad,
+};
+
+/// Options of a run, beside what the well says. `None` fields take the well's value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// Transverse model; None: `well.transverse.model`.
+    pub model: Option<TransverseModel>,
+    /// Contact force rule; None: `well.transverse.contact_rule`.
+    pub contact_rule: Option<ContactForceRule>,
+    /// Transverse time step, s; None: `well.transverse.time_step`, else the stability limit.
+    pub time_step: Option<f64>,
+    /// Transverse cycles [`run`] simulates from rest; statistics come from the last. >= 1.
+    /// Default 2 (the first absorbs the start from rest on the axis).
+    pub cycles: u32,
+    /// Snapshot times, s from the start of the recorded cycle (seed: 3 s and 9 s).
+    pub snapshot_times: Vec<f64>,
+    /// Monitored depths (rod coordinate = MD at the bottom of the stroke), m.
+    pub monitor_depths: Vec<f64>,
+    /// Number of fixed depth bins of [`Outputs::contact_force_bins_n_per_m`]. Default 20.
+    pub depth_bins: usize,
+    /// Samples per cycle of the contact map. Default 1000.
+    pub map_samples_per_cycle: usize,
+    /// Set up the wear accumulator. Default true.
+    pub wear: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            model: None,
+            contact_rule: None,
+            time_step: None,
+            cycles: 2,
+            snapshot_times: Vec::new(),
+            monitor_depths: Vec::new(),
+            depth_bins: 20,
+            map_samples_per_cycle: 1000,
+            wear: true,
+        }
+    }
+}
+
+/// What moves the polished rod in [`Simulation::step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drive {
+    /// The well's own pumping unit.
+    Internal,
+    /// A polished-rod position from outside (FMU input), m, positive down from the top of the
+    /// stroke, reached at the end of the step.
+    PolishedRod { position_m: f64 },
+}
+
+/// The live outputs of a [`Simulation`] (the FMU's output variables).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Outputs {
+    pub time_s: f64,
+    pub polished_rod_position_m: f64,
+    pub polished_rod_load_n: f64,
+    pub pump_load_n: f64,
+    /// Largest contact force per length over the nodes in the last step, N/m.
+    pub max_contact_force_n_per_m: f64,
+    /// MD (now) of that node, m.
+    pub max_contact_md_m: f64,
+    /// Couplings on the tubing wall now.
+    pub couplings_in_contact: usize,
+    /// Deepest tubing groove predicted so far after one operating year at the wear rate
+    /// accumulated up to now, m.
+    pub max_tubing_wear_depth_m: f64,
+    /// Upper MD of each depth bin, m (bins of equal length from the wellhead).
+    pub bin_bottom_md_m: Vec<f64>,
+    /// Contact force per length in each depth bin (largest over the nodes in it now), N/m.
+    pub contact_force_bins_n_per_m: Vec<f64>,
+}
+
+/// Progress of [`run`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// "longitudinal" or "transverse".
+    pub phase: &'static str,
+    /// Share of the phase done, 0..=1.
+    pub fraction: f64,
+}
+
+/// One cycle of axial loading, played back periodically (t in [0, period), t = 0 at the top of
+/// the stroke). Implemented for the longitudinal model's periodic cycle; tests and studies
+/// can give their own.
+pub trait AxialCycle {
+    /// Pumping period, s.
+    fn period(&self) -> f64;
+    /// The axial state at time `t` (any t; taken modulo the period).
+    fn snapshot(&self, t: f64) -> AxialSnapshot;
+}
+
+/// The coupled simulation for stepping (FMU).
+pub struct Simulation {
+    _private: (),
+}
+
+impl Simulation {
+    /// Build trajectory, longitudinal model, transverse model and wear accumulator.
+    pub fn new(well: &Well, opts: &SimOptions) -> Result<Simulation, SimError> {
+        let _ = (well, opts);
+        Err(SimError::Unavailable("the live longitudinal model"))
+    }
+
+    /// Advance the coupled models by `dt` seconds.
+    pub fn step(&mut self, dt: f64, drive: Drive) -> Result<(), SimError> {
+        let _ = (dt, drive);
+        Err(SimError::Unavailable("the live longitudinal model"))
+    }
+
+    /// The current outputs.
+    pub fn outputs(&self) -> Outputs {
+        Outputs::default()
+    }
+
+    /// Back to t = 0: at rest on the borehole axis at the top of the stroke (eq. 22).
+    pub fn reset(&mut self) -> Result<(), SimError> {
+        Err(SimError::Unavailable("the live longitudinal model"))
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        0.0
+    }
+}
+
+/// The full batch / CLI run of one model: longitudinal to its periodic state, then
+/// `opts.cycles` transverse cycles from rest, recording the last.
+pub fn run(
+    well: &Well,
+    opts: &SimOptions,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<RunResult, SimError> {
+    let _ = (well, opts, progress);
+    Err(SimError::Unavailable("the longitudinal model (run_to_periodic)"))
+}
+
+/// The transverse part of [`run`] with the geometry and the axial cycle given.
+pub fn run_with(
+    well: &Well,
+    opts: &SimOptions,
+    geometry: GeometryTable,
+    cycle: &dyn AxialCycle,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<RunResult, SimError> {
+    if opts.cycles == 0 {
+        return Err(SimError::BadOption {
+            name: "cycles",
+            value: "0".into(),
+            expected: "at least 1",
+        });
+    }
+    let period = cycle.period();
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(SimError::BadOption {
+            name: "period",
+            value: period.to_string(),
+            expected: "a positive pumping period",
+        });
+    }
+    for &t in &opts.snapshot_times {
+        if !(0.0..=period).contains(&t) {
+            return Err(SimError::BadOption {
+                name: "snapshot",
+                value: format!("{t} s"),
+                expected: "a time within one pumping period",
+            });
+        }
+    }
+    let model = opts.model.unwrap_or(well.transverse.model);
+    let rule = opts.contact_rule.unwrap_or(well.transverse.contact_rule);
+    let mesh = Mesh::build(
+        &well.rods,
+        &well.guides,
+        well.tubing.inner_diameter,
+        well.fluid.density,
+        well.transverse.node_spacing,
+    )?;
+    let mut params = TransverseParams::from_well(well);
+    params.model = model;
+    params.contact_rule = rule;
+
+    // Axial samples of the cycle on the longitudinal grid: the cycle is sampled every
+    // `sample_dt` and interpolated linearly in between.
+    let n = mesh.len();
+    let samples = 400usize.max((period / 0.01).ceil() as usize);
+    let sample_dt = period / samples as f64;
+    let mut lon = LongitudinalCycle {
+        period_s: period,
+        ..Default::default()
+    };
+    let mut table: Vec<NodalAxial> = Vec::with_capacity(samples + 1);
+    let mut env_min: Vec<f64> = Vec::new();
+    let mut env_max: Vec<f64> = Vec::new();
+    let mut env_sum: Vec<f64> = Vec::new();
+    for k in 0..=samples {
+        let t = k as f64 * sample_dt;
+        let snap = cycle.snapshot(t);
+        if k < samples {
+            lon.time_s.push(t);
+            lon.polished_rod_position_m.push(snap.polished_rod_position);
+            lon.polished_rod_load_n.push(snap.polished_rod_load);
+            lon.pump_position_m.push(snap.pump_position);
+            lon.pump_load_n.push(snap.pump_load);
+            if env_min.is_empty() {
+                lon.x_m = snap.x.clone();
+                env_min = snap.effective_force.clone();
+                env_max = snap.effective_force.clone();
+                env_sum = vec![0.0; snap.effective_force.len()];
+            }
+            for (j, &f) in snap.effective_force.iter().enumerate().take(env_sum.len()) {
+                env_min[j] = env_min[j].min(f);
+                env_max[j] = env_max[j].max(f);
+                env_sum[j] += f / samples as f64;
+            }
+        }
+        let mut a = NodalAxial::zeros(n, t);
+        a.fill_from_snapshot(&snap, &mesh);
+        a.time = t;
+        table.push(a);
+        if k % 50 == 0 {
+            progress(Progress {
+                phase: "longitudinal",
+                fraction: k as f64 / samples as f64,
+            });
+        }
+    }
+    lon.min_effective_force_n = env_min;
+    lon.max_effective_force_n = env_max;
+    lon.mean_effective_force_n = env_sum;
+    let max_tension = table
+        .iter()
+        .flat_map(|a| a.force.iter().copied())
+        .fold(0.0, f64::max);
+
+    let mut solver = TransverseSolver::new(mesh.clone(), geometry, params, &table[0])?;
+    if model == TransverseModel::Three {
+        // Eq. (19): a time-independent axial force, the cycle mean of the effective force.
+        let mut mean = vec![0.0; n];
+        for a in &table[..samples] {
+            for (m, f) in mean.iter_mut().zip(&a.force) {
+                *m += f / samples as f64;
+            }
+        }
+        solver.set_static_force(mean)?;
+    }
+    let dt_stable = solver.stable_time_step(max_tension);
+    let dt = match opts.time_step.or(well.transverse.time_step) {
+        Some(dt) if dt > 0.0 && dt.is_finite() => {
+            if dt > dt_stable / solver.params().safety {
+                return Err(rodwear_transverse::TransverseError::UnstableStep {
+                    dt_s: dt,
+                    limit_s: dt_stable / solver.params().safety,
+                }
+                .into());
+            }
+            dt
+        }
+        Some(dt) => {
+            return Err(SimError::BadOption {
+                name: "time_step",
+                value: format!("{dt} s"),
+                expected: "a positive time step",
+            })
+        }
+        None => dt_stable,
+    };
+    // Whole number of steps per sample interval.
+    let sub = (sample_dt / dt).ceil().max(1.0) as usize;
+    let dt = sample_dt / sub as f64;
+
+    let t_rec = (opts.cycles - 1) as f64 * period;
+    let t_end = opts.cycles as f64 * period;
+    let mut node_rec = NodeStatsRecorder::new(&mesh, t_rec, t_end);
+    let map_samples = opts.map_samples_per_cycle.max(1);
+    let mut map_rec =
+        ContactMapRecorder::new(n, t_rec, period / map_samples as f64, map_samples);
+    let mut snap_rec = SnapshotRecorder::new(t_rec, &opts.snapshot_times);
+    let mut mon_rec = MonitorRecorder::new(&mesh, t_rec, t_end, &opts.monitor_depths);
+    let mut wear = if opts.wear {
+        Some(wear_accumulator(well, &mesh)?)
+    } else {
+        None
+    };
+    let mut coupling_contact = vec![0.0; n];
+    let mut rod_contact: Vec<f64> = vec![0.0; mesh.rod_count() + 1];
+    let mut rod_force: Vec<(f64, f64)> = vec![(0.0, 0.0); mesh.rod_count() + 1];
+    let mut rod_any = vec![false; mesh.rod_count() + 1];
+    let mut impacts_before_rec = 0u64;
+
+    let started = Instant::now();
+    let total_samples = opts.cycles as usize * samples;
+    let mut end = table[0].clone();
+    let mut err: Option<SimError> = None;
+    for k in 1..=total_samples {
+        let idx = k % samples;
+        let idx = if idx == 0 { samples } else { idx };
+        end.copy_from(&table[idx]);
+        end.time = k as f64 * sample_dt;
+        if k == (opts.cycles as usize - 1) * samples + 1 {
+            impacts_before_rec = solver.impacts();
+        }
+        let nodes = mesh.nodes();
+        let mut observe = |f: &StepFrame<'_>| {
+            node_rec.observe(f);
+            map_rec.observe(f);
+            snap_rec.observe(f);
+            mon_rec.observe(f);
+            if f.time > t_rec + 1e-9 {
+                if let Some(w) = wear.as_mut() {
+                    w.observe(&ContactFrame {
+                        time: f.time,
+                        dt: f.dt,
+                        md: f.md,
+                        force_per_length: f.force_per_length,
+                        angle_from_high_side: f.angle_from_high_side,
+                        axial_velocity: f.axial_velocity,
+                    });
+                }
+                rod_any.fill(false);
+                for (i, p) in nodes.iter().enumerate() {
+                    if f.in_contact[i] {
+                        if p.body == ContactBody::Coupling {
+                            coupling_contact[i] += f.dt;
+                        } else if p.body == ContactBody::Rod {
+                            rod_any[p.rod] = true;
+                        }
+                    }
+                }
+                for (r, any) in rod_any.iter().enumerate() {
+                    if *any {
+                        rod_contact[r] += f.dt;
+                    }
+                }
+                // Instantaneous rod-body side load (sum over its body nodes) for the max.
+                let mut current = 0usize;
+                let mut acc = 0.0;
+                for (i, p) in nodes.iter().enumerate() {
+                    if p.body == ContactBody::Coupling {
+                        continue;
+                    }
+                    if p.rod != current {
+                        if current > 0 {
+                            rod_force[current].1 = rod_force[current].1.max(acc);
+                        }
+                        current = p.rod;
+                        acc = 0.0;
+                    }
+                    if p.body == ContactBody::Rod {
+                        acc += f.force_per_length[i] * p.tributary_length;
+                    }
+                }
+                if current > 0 {
+                    rod_force[current].1 = rod_force[current].1.max(acc);
+                }
+            }
+        };
+        if let Err(e) = solver.advance(&end, dt * 1.000_000_1, &mut observe) {
+            err = Some(e.into());
+            break;
+        }
+        if k % 200 == 0 {
+            progress(Progress {
+                phase: "transverse",
+                fraction: k as f64 / total_samples as f64,
+            });
+        }
+    }
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let _ = sub;
+    progress(Progress {
+        phase: "transverse",
+        fraction: 1.0,
+    });
+    let transverse_seconds = started.elapsed().as_secs_f64();
+
+    let node_stats = node_rec.finish(&mesh);
+    let cycle_table = CycleTable::from_nodes(&node_stats);
+    let snapshot_tables = snap_rec
+        .snapshots
+        .iter()
+        .flat_map(|s| SnapshotTable::from_snapshot(&mesh, s))
+        .collect();
+    let monitor_tables = mon_rec.series.iter().map(MonitorTable::from_series).collect();
+    let duration = node_rec.duration().max(f64::MIN_POSITIVE);
+    let coupling_side_loads = mesh
+        .nodes()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            p.coupling.map(|c| SideLoad {
+                number: c,
+                x_m: p.x,
+                mean_n: node_stats[i].mean_side_load_n,
+                max_n: node_stats[i].max_side_load_n,
+                contact_fraction: coupling_contact[i] / duration,
+            })
+        })
+        .collect();
+    let mut rod_side_loads: Vec<SideLoad> = (1..=mesh.rod_count())
+        .map(|r| SideLoad {
+            number: r,
+            x_m: 0.0,
+            mean_n: 0.0,
+            max_n: rod_force[r].1,
+            contact_fraction: rod_contact[r] / duration,
+        })
+        .collect();
+    let mut rod_extent: Vec<(f64, f64)> = vec![(f64::INFINITY, f64::NEG_INFINITY); mesh.rod_count() + 1];
+    for (i, p) in mesh.nodes().iter().enumerate() {
+        if p.body == ContactBody::Rod {
+            rod_side_loads[p.rod - 1].mean_n += node_stats[i].mean_side_load_n;
+        }
+        if p.body != ContactBody::Coupling {
+            rod_extent[p.rod].0 = rod_extent[p.rod].0.min(p.x);
+            rod_extent[p.rod].1 = rod_extent[p.rod].1.max(p.x);
+        }
+    }
+    for s in &mut rod_side_loads {
+        let (a, b) = rod_extent[s.number];
+        s.x_m = if a.is_finite() { 0.5 * (a + b) } else { 0.0 };
+    }
+    let wear_result = wear.map(|w| w.finish(period));
+    let times_s = map_rec.times();
+    Ok(RunResult {
+        well_name: well.name.clone(),
+        model,
+        contact_rule: rule,
+        time_step_s: dt,
+        period_s: period,
+        cycles: opts.cycles,
+        nodes: mesh.nodes().to_vec(),
+        node_stats,
+        cycle_table,
+        snapshots: snap_rec.snapshots,
+        snapshot_tables,
+        monitors: mon_rec.series,
+        monitor_tables,
+        contact_map: ContactMap {
+            times_s,
+            x_m: mesh.nodes().iter().map(|p| p.x).collect(),
+            force_n_per_m: map_rec.force,
+            distance_m: map_rec.distance,
+        },
+        coupling_side_loads,
+        rod_side_loads,
+        longitudinal: lon,
+        wear: wear_result,
+        impacts: solver.impacts().saturating_sub(impacts_before_rec),
+        transverse_seconds,
+    })
+}
+
+fn wear_accumulator(well: &Well, mesh: &Mesh) -> Result<WearAccumulator, SimError> {
+    let nodes: Vec<ContactNode> = mesh
+        .nodes()
+        .iter()
+        .map(|p| {
+            let guide = if p.body == ContactBody::Guide {
+                well.guides.iter().find(|g| p.x >= g.from_md && p.x <= g.to_md)
+            } else {
+                None
+            };
+            ContactNode {
+                x: p.x,
+                body: p.body,
+                // The contract: force_per_length x length = node force. Our force per length
+                // is per tributary length.
+                length: p.tributary_length,
+                radius: p.radius,
+                tubing_wear_factor: rodwear_wear::tubing_wear_factor(p.body, &well.wear, guide),
+            }
+        })
+        .collect();
+    let md_bottom = well.rod_string_length().max(1.0);
+    let grid = TubingGrid::standard(md_bottom)?;
+    Ok(WearAccumulator::new(nodes, &well.tubing, &well.wear, grid)?)
+}
+
+/// Statistics of each result against the model-1 result among `results` (the seed's
+/// "standard deviation of the difference with model 1"). Results must come from the same
+/// well and options. Without a model-1 result, the first result is the reference.
+pub fn compare(results: &[RunResult]) -> ModelComparison {
+    let Some(reference) = results
+        .iter()
+        .find(|r| r.model == TransverseModel::One)
+        .or(results.first())
+    else {
+        return ModelComparison {
+            differences: Vec::new(),
+        };
+    };
+    let mut differences = Vec::new();
+    for r in results {
+        if std::ptr::eq(r, reference) {
+            continue;
+        }
+        let cycle_std = std_of_difference(
+            &r.contact_map.force_n_per_m,
+            &reference.contact_map.force_n_per_m,
+        );
+        let mut snapshot_std = Vec::new();
+        let mut state_diff = Vec::new();
+        for (sa, sb) in r.snapshots.iter().zip(&reference.snapshots) {
+            for body in [ContactBody::Coupling, ContactBody::Rod, ContactBody::Guide] {
+                let idx: Vec<usize> = r
+                    .nodes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| p.body == body)
+                    .map(|(i, _)| i)
+                    .collect();
+                if idx.is_empty() {
+                    continue;
+                }
+                let a: Vec<f64> = idx.iter().map(|&i| sa.force_n_per_m[i]).collect();
+                let b: Vec<f64> = idx.iter().map(|&i| sb.force_n_per_m[i]).collect();
+                snapshot_std.push((
+                    sa.requested_time_s,
+                    body.as_str().to_string(),
+                    std_of_difference(&a, &b),
+                ));
+            }
+            let couplings = r
+                .nodes
+                .iter()
+                .enumerate()
+                .filter(|(i, p)| {
+                    p.body == ContactBody::Coupling && sa.in_contact[*i] != sb.in_contact[*i]
+                })
+                .count();
+            let rods_a = rods_in_contact(&r.nodes, &sa.in_contact);
+            let rods_b = rods_in_contact(&reference.nodes, &sb.in_contact);
+            let rods = rods_a.iter().zip(&rods_b).filter(|(x, y)| x != y).count();
+            state_diff.push((sa.requested_time_s, couplings, rods));
+        }
+        let nx = r.contact_map.x_m.len();
+        let nt = r
+            .contact_map
+            .times_s
+            .len()
+            .min(reference.contact_map.times_s.len());
+        let monitor_std = r
+            .monitors
+            .iter()
+            .map(|m| {
+                let a: Vec<f64> = (0..nt)
+                    .map(|k| r.contact_map.force_n_per_m[k * nx + m.node] as f64)
+                    .collect();
+                let b: Vec<f64> = (0..nt)
+                    .map(|k| reference.contact_map.force_n_per_m[k * nx + m.node] as f64)
+                    .collect();
+                (m.x_m, std_of_difference(&a, &b))
+            })
+            .collect();
+        differences.push(ModelDifference {
+            model: r.model.number(),
+            cycle_std_n_per_m: cycle_std,
+            snapshot_std,
+            monitor_std,
+            snapshot_state_differences: state_diff,
+        });
+    }
+    ModelComparison { differences }
+}
+
+fn rods_in_contact(nodes: &[rodwear_transverse::TransverseNode], contact: &[bool]) -> Vec<bool> {
+    let rods = nodes.iter().map(|p| p.rod).max().unwrap_or(0);
+    let mut out = vec![false; rods + 1];
+    for (p, &c) in nodes.iter().zip(contact) {
+        if c && p.body == ContactBody::Rod {
+            out[p.rod] = true;
+        }
+    }
+    out
+}

@@ -1,0 +1,27 @@
+//! The driver's error: one variant per layer, wrapping theirs.
+
+use rodwear_transverse::TransverseError;
+use rodwear_wear::WearError;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// An option of the run is out of range.
+    #[error("option {name} = {value}: {expected}")]
+    BadOption {
+        name: &'static str,
+        value: String,
+        expected: &'static str,
+    },
+    /// The longitudinal model failed (bad input it detected, or no periodic state).
+    #[error("longitudinal model: {0}")]
+    Longitudinal(String),
+    /// The transverse model failed (bad mesh or parameters, divergence with node and time).
+    #[error("transverse model: {0}")]
+    Transverse(#[from] TransverseError),
+    /// The wear model could not be set up.
+    #[error("wear model: {0}")]
+    Wear(#[from] WearError),
+    /// A stage this build does not have yet.
+    #[error("{0} is not available in this build")]
+    Unavailable(&'static str),
+}

@@ -1,0 +1,147 @@
+//! What a run produces: everything `rodwear simulate`, the report and batch need.
+
+use serde::Serialize;
+
+use rodwear_transverse::stats::{
+    CycleTable, MonitorSeries, MonitorTable, NodeStats, Snapshot, SnapshotTable,
+};
+use rodwear_transverse::TransverseNode;
+use rodwear_wear::WearResult;
+use rodwear_well::{ContactForceRule, TransverseModel};
+
+/// Side load of one coupling or one rod body over the recorded cycle, N.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SideLoad {
+    /// Coupling number (coupling k joins rods k and k+1) or rod number, 1-based from the top.
+    pub number: usize,
+    /// Rod coordinate of the coupling, or of the middle of the rod, m.
+    pub x_m: f64,
+    /// Time-averaged side load, N.
+    pub mean_n: f64,
+    /// Largest instantaneous side load, N.
+    pub max_n: f64,
+    /// Share of the cycle in contact (for a rod: any of its body nodes).
+    pub contact_fraction: f64,
+}
+
+/// The contact force of every node at fixed sample times of the recorded cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactMap {
+    /// Sample times, s from the cycle start.
+    pub times_s: Vec<f64>,
+    /// Rod coordinate of each node, m.
+    pub x_m: Vec<f64>,
+    /// Row-major `[time][node]`, N/m.
+    pub force_n_per_m: Vec<f32>,
+    /// Row-major `[time][node]`, distance from the borehole axis, m.
+    pub distance_m: Vec<f32>,
+}
+
+impl ContactMap {
+    /// A map with at most `max_times` x `max_nodes` cells: each cell the largest force of the
+    /// block it stands for (so peaks stay visible in plots). Returns (times, x, values).
+    pub fn downsample(&self, max_times: usize, max_nodes: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let nt = self.times_s.len();
+        let nx = self.x_m.len();
+        if nt == 0 || nx == 0 {
+            return (Vec::new(), Vec::new(), Vec::new());
+        }
+        let st = nt.div_ceil(max_times.max(1));
+        let sx = nx.div_ceil(max_nodes.max(1));
+        let times: Vec<f64> = (0..nt).step_by(st).map(|k| self.times_s[k]).collect();
+        let xs: Vec<f64> = (0..nx).step_by(sx).map(|i| self.x_m[i]).collect();
+        let mut values = Vec::with_capacity(times.len() * xs.len());
+        for bi in 0..xs.len() {
+            for bt in 0..times.len() {
+                let mut m = 0.0f64;
+                for k in bt * st..((bt + 1) * st).min(nt) {
+                    for i in bi * sx..((bi + 1) * sx).min(nx) {
+                        m = m.max(self.force_n_per_m[k * nx + i] as f64);
+                    }
+                }
+                values.push(m);
+            }
+        }
+        (times, xs, values)
+    }
+}
+
+/// One cycle of the longitudinal model at the transverse sample times (cards).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct LongitudinalCycle {
+    pub period_s: f64,
+    pub time_s: Vec<f64>,
+    pub polished_rod_position_m: Vec<f64>,
+    pub polished_rod_load_n: Vec<f64>,
+    pub pump_position_m: Vec<f64>,
+    pub pump_load_n: Vec<f64>,
+    /// Rod coordinate of the axial-force envelope, m.
+    pub x_m: Vec<f64>,
+    /// Cycle min / mean / max effective axial force at `x_m`, N.
+    pub min_effective_force_n: Vec<f64>,
+    pub mean_effective_force_n: Vec<f64>,
+    pub max_effective_force_n: Vec<f64>,
+}
+
+/// Everything one run (one model) produces. Times are s from the start of the recorded
+/// (last) cycle, which starts at the top of the stroke.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub well_name: String,
+    pub model: TransverseModel,
+    pub contact_rule: ContactForceRule,
+    /// Transverse time step used, s.
+    pub time_step_s: f64,
+    /// Pumping period, s.
+    pub period_s: f64,
+    /// Transverse cycles simulated (statistics from the last).
+    pub cycles: u32,
+    /// The transverse nodes.
+    pub nodes: Vec<TransverseNode>,
+    /// Per-node statistics over the recorded cycle.
+    pub node_stats: Vec<NodeStats>,
+    /// The seed's Table 1.
+    pub cycle_table: CycleTable,
+    /// Snapshots at the requested times (seed Figs. 6-9).
+    pub snapshots: Vec<Snapshot>,
+    /// The seed's Tables 2 and 3 at each snapshot (coupling, rod and guide rows).
+    pub snapshot_tables: Vec<SnapshotTable>,
+    /// Time series at the requested depths (seed Figs. 10-13).
+    pub monitors: Vec<MonitorSeries>,
+    /// The seed's Table 4.
+    pub monitor_tables: Vec<MonitorTable>,
+    /// Sampled contact force over the cycle (depth-time maps, model differences).
+    pub contact_map: ContactMap,
+    /// Side load per coupling, N.
+    pub coupling_side_loads: Vec<SideLoad>,
+    /// Side load per rod body, N.
+    pub rod_side_loads: Vec<SideLoad>,
+    /// The longitudinal cycle that drove the run.
+    pub longitudinal: LongitudinalCycle,
+    /// Tubing wear from the recorded cycle (None when the wear model was not set up).
+    pub wear: Option<WearResult>,
+    /// Impacts over the recorded cycle.
+    pub impacts: u64,
+    /// Wall-clock seconds the transverse part took.
+    pub transverse_seconds: f64,
+}
+
+/// Differences between one model and model 1 (the seed's last table column).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelDifference {
+    pub model: u8,
+    /// Std of the difference of the sampled contact force, all nodes and sample times, N/m.
+    pub cycle_std_n_per_m: f64,
+    /// Per snapshot and node type: (time s, node type, std over those nodes, N/m).
+    pub snapshot_std: Vec<(f64, String, f64)>,
+    /// Per monitored node: (x m, std over the cycle's samples, N/m).
+    pub monitor_std: Vec<(f64, f64)>,
+    /// Per snapshot: couplings and rods whose contact state differs from model 1.
+    pub snapshot_state_differences: Vec<(f64, usize, usize)>,
+}
+
+/// Statistics between the models of one well.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelComparison {
+    pub differences: Vec<ModelDifference>,
+}
