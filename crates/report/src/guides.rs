@@ -1,0 +1,156 @@
+//! Side load per coupling and where rod guides would help.
+//!
+//! Industry reports the side load "per coupling": the lateral load a rod joint carries, lumped
+//! at its coupling (a soft-string model puts the whole joint's load there). With a transverse
+//! model the load is shared between the coupling, the rod body and any guides of the joint, so
+//! here the side load per coupling is the time-mean contact force summed over every node of
+//! the joint: from half-way to the coupling above to half-way to the coupling below.
+//!
+//! Guides are recommended on every rod next to a coupling whose side load exceeds the threshold
+//! (`WearSettings::guide_threshold`, default 200 lbf, or `--guide-threshold`): the interval runs
+//! from the coupling above to the coupling below it, adjacent intervals merge. Intervals are in
+//! rod coordinate, which is the MD of the rod at the bottom of the stroke (the transverse mesh
+//! places a guide on each rod whose middle lies in a [`GuideSpec`] interval).
+
+use rodwear_wear::{ContactBody, WearResult};
+use rodwear_well::{GuideSpec, Well};
+
+/// The load of one rod joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CouplingLoad {
+    /// 1-based coupling number from the top.
+    pub number: usize,
+    /// Rod coordinate of the coupling, m.
+    pub x: f64,
+    /// Time-mean MD of the coupling, m.
+    pub mean_md: f64,
+    /// Time-mean side load of the joint, N.
+    pub side_load: f64,
+    /// Largest contact force per length on the coupling itself, N/m.
+    pub max_force_per_length: f64,
+    /// Share of time the coupling touches the tubing.
+    pub contact_fraction: f64,
+    /// Uniform radial wear of the coupling per operating year, m.
+    pub radial_loss_per_year: f64,
+    /// Rod coordinates bounding the joint's rods (previous and next coupling, or the string
+    /// ends), m.
+    pub rod_above_top: f64,
+    pub rod_below_bottom: f64,
+}
+
+/// Joint side loads from a wear result (nodes in rod order).
+pub fn side_load_per_coupling(wear: &WearResult) -> Vec<CouplingLoad> {
+    let nodes = &wear.nodes;
+    let couplings: Vec<usize> = nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.body == ContactBody::Coupling)
+        .map(|(i, _)| i)
+        .collect();
+    let top = nodes.first().map_or(0.0, |n| n.x);
+    let bottom = nodes.last().map_or(0.0, |n| n.x);
+    let mut out = Vec::with_capacity(couplings.len());
+    for (k, &i) in couplings.iter().enumerate() {
+        let xc = nodes[i].x;
+        let above = if k > 0 {
+            nodes[couplings[k - 1]].x
+        } else {
+            top
+        };
+        let below = couplings.get(k + 1).map_or(bottom, |&j| nodes[j].x);
+        let lo = 0.5 * (above + xc);
+        let hi = 0.5 * (xc + below);
+        let side_load: f64 = nodes
+            .iter()
+            .filter(|n| {
+                let inside_lo = if k == 0 { n.x >= lo } else { n.x > lo };
+                inside_lo && n.x <= hi
+            })
+            .map(|n| n.mean_side_force)
+            .sum();
+        out.push(CouplingLoad {
+            number: k + 1,
+            x: xc,
+            mean_md: nodes[i].mean_md,
+            side_load,
+            max_force_per_length: nodes[i].max_force_per_length,
+            contact_fraction: nodes[i].contact_fraction,
+            radial_loss_per_year: nodes[i].coupling_radial_loss_per_year,
+            rod_above_top: above,
+            rod_below_bottom: below,
+        });
+    }
+    out
+}
+
+/// An interval to guide, in rod coordinate (MD at the bottom of the stroke), m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuideInterval {
+    pub from_x: f64,
+    pub to_x: f64,
+    /// Couplings in it above the threshold.
+    pub couplings: usize,
+    /// Largest side load per coupling in it, N.
+    pub max_side_load: f64,
+}
+
+/// Where guides would help, and the guide that is proposed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuideRecommendation {
+    /// Threshold used, N.
+    pub threshold: f64,
+    pub intervals: Vec<GuideInterval>,
+    /// The guide specs to add (one per interval).
+    pub guides: Vec<GuideSpec>,
+}
+
+/// The guide proposed where none is specified: 3 per rod, 150 mm long, outer diameter 60 % of
+/// the way from the coupling's OD to the tubing ID (so it stands the couplings off the wall and
+/// still passes the tubing drift), and a tubing wear factor of 1/10 of steel-on-steel (molded
+/// polymer guides on steel tubing; calibrate for the material used).
+pub fn proposed_guide(well: &Well, from_x: f64, to_x: f64) -> GuideSpec {
+    let coupling_od = well
+        .rods
+        .iter()
+        .map(|r| r.coupling_diameter)
+        .fold(0.0_f64, f64::max);
+    let id = well.tubing.inner_diameter;
+    GuideSpec {
+        from_md: from_x,
+        to_md: to_x,
+        per_rod: 3,
+        outer_diameter: coupling_od + 0.6 * (id - coupling_od),
+        length: 0.15,
+        wear_factor: 0.1 * well.wear.tubing_wear_factor,
+    }
+}
+
+/// Recommend guides over the joints whose side load exceeds `threshold` (N).
+pub fn recommend(well: &Well, loads: &[CouplingLoad], threshold: f64) -> GuideRecommendation {
+    let mut intervals: Vec<GuideInterval> = Vec::new();
+    for c in loads.iter().filter(|c| c.side_load > threshold) {
+        let (a, b) = (c.rod_above_top, c.rod_below_bottom);
+        match intervals.last_mut() {
+            Some(last) if a <= last.to_x + 1e-9 => {
+                last.to_x = last.to_x.max(b);
+                last.couplings += 1;
+                last.max_side_load = last.max_side_load.max(c.side_load);
+            }
+            _ => intervals.push(GuideInterval {
+                from_x: a,
+                to_x: b,
+                couplings: 1,
+                max_side_load: c.side_load,
+            }),
+        }
+    }
+    let guides = intervals
+        .iter()
+        .map(|i| proposed_guide(well, i.from_x, i.to_x))
+        .collect();
+    GuideRecommendation {
+        threshold,
+        intervals,
+        guides,
+    }
+}

@@ -1,0 +1,593 @@
+//! The self-contained HTML report: inline CSS, inline SVG plots (rodwear-plot), no scripts,
+//! no external references. Every number from the summary is printed inside
+//! `<span data-key="json.path">` so that tests can compare it with summary.json.
+
+use std::fmt::Write as _;
+
+use rodwear_plot::{escape, Heatmap, LinePlot};
+
+use crate::guides::side_load_per_coupling;
+use crate::input::ReportInput;
+use crate::summary::Summary;
+
+/// Lives above this are drawn at this value in the life-vs-depth plot, years.
+const LIFE_PLOT_CAP: f64 = 100.0;
+/// Largest number of points of one depth series in a plot (max-pooled beyond that).
+const MAX_POINTS: usize = 1200;
+
+/// A number from the summary, tagged with its JSON path.
+fn v(key: &str, value: f64) -> String {
+    format!("<span class=\"v\" data-key=\"{key}\">{value}</span>")
+}
+
+fn vo(key: &str, value: Option<f64>) -> String {
+    value.map_or_else(|| "n/a".to_string(), |x| v(key, x))
+}
+
+fn vi(key: &str, value: usize) -> String {
+    format!("<span class=\"v\" data-key=\"{key}\">{value}</span>")
+}
+
+/// Keep at most `n` points of a depth series `(value, md)`: split into `n` runs along the
+/// series and keep each run's point of largest |value| (peaks survive, which matters for
+/// wear), in order.
+pub fn pool_max_x(points: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    if points.len() <= n || n == 0 {
+        return points.to_vec();
+    }
+    let chunk = points.len().div_ceil(n);
+    points
+        .chunks(chunk)
+        .filter_map(|c| {
+            c.iter()
+                .copied()
+                .max_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
+        })
+        .collect()
+}
+
+/// Keep about `n` evenly spaced points of a polyline (smooth curves: trajectory, cards).
+pub fn thin(points: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    let step = points.len().div_ceil(n.max(1)).max(1);
+    let mut out: Vec<(f64, f64)> = points.iter().step_by(step).copied().collect();
+    if let Some(last) = points.last() {
+        if out.last() != Some(last) {
+            out.push(*last);
+        }
+    }
+    out
+}
+
+/// Downsample a row-major map to at most `nx` x `ny` cells by block maxima.
+fn pool_map(
+    x: &[f64],
+    y: &[f64],
+    values: &[f64],
+    nx: usize,
+    ny: usize,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (w, h) = (x.len(), y.len());
+    if w == 0 || h == 0 || values.len() < w * h {
+        return (Vec::new(), Vec::new(), Vec::new());
+    }
+    let bx = w.div_ceil(nx.max(1));
+    let by = h.div_ceil(ny.max(1));
+    let xs: Vec<f64> = x
+        .chunks(bx)
+        .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+        .collect();
+    let ys: Vec<f64> = y
+        .chunks(by)
+        .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+        .collect();
+    let mut out = vec![0.0; xs.len() * ys.len()];
+    for (jy, _) in ys.iter().enumerate() {
+        for (jx, _) in xs.iter().enumerate() {
+            let mut m = 0.0_f64;
+            for iy in jy * by..((jy + 1) * by).min(h) {
+                for ix in jx * bx..((jx + 1) * bx).min(w) {
+                    let val = values[iy * w + ix];
+                    if val.is_finite() {
+                        m = m.max(val);
+                    }
+                }
+            }
+            out[jy * xs.len() + jx] = m;
+        }
+    }
+    (xs, ys, out)
+}
+
+fn mm(x: f64) -> String {
+    format!("{:.1} mm", x * 1e3)
+}
+
+fn section(out: &mut String, id: &str, title: &str) {
+    let _ = writeln!(out, "<section id=\"{id}\"><h2>{}</h2>", escape(title));
+}
+
+fn figure(out: &mut String, svg: &str, caption: &str) {
+    let _ = writeln!(
+        out,
+        "<figure>{svg}<figcaption>{}</figcaption></figure>",
+        escape(caption)
+    );
+}
+
+const CSS: &str = "body{font-family:sans-serif;margin:24px auto;max-width:1100px;color:#222;line-height:1.45}\
+h1{margin-bottom:0}h2{border-bottom:2px solid #ccc;padding-bottom:4px;margin-top:36px}\
+table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\
+th{background:#eee}td.l,th.l{text-align:left}.headline{background:#fff4e0;border:1px solid #e0a040;padding:12px 16px;font-size:1.1em}\
+.good{background:#e8f6e8;border:1px solid #6a6;padding:10px 16px}figure{margin:12px 0}figcaption{font-size:.9em;color:#555}\
+.grid{display:flex;flex-wrap:wrap;gap:8px}.small{font-size:.9em;color:#444}";
+
+/// Render the report.
+pub fn render(input: &ReportInput, s: &Summary) -> String {
+    let well = &input.well;
+    let wear = &input.run.wear;
+    let year = s.year;
+    let mut o = String::with_capacity(1 << 20);
+    let _ = writeln!(
+        o,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Wear-life report: {}</title><style>{CSS}</style></head><body>",
+        escape(&s.well)
+    );
+    let _ = writeln!(o, "<h1>Annual wear-life report: {}</h1>", escape(&s.well));
+    let _ = writeln!(
+        o,
+        "<p class=\"small\">rodwear {}, transverse model {} of the seed paper, {} simulated pumping cycles after the periodic state of the longitudinal model. Wall loss is shown after {} operating year(s).</p>",
+        env!("CARGO_PKG_VERSION"),
+        vi("inputs.transverse_model", s.inputs.transverse_model as usize),
+        vi("inputs.simulated_cycles", s.inputs.simulated_cycles as usize),
+        v("year", year)
+    );
+
+    // Headline.
+    o.push_str("<div class=\"headline\">");
+    match (s.tubing_life_years, s.critical_md_m) {
+        (Some(_), Some(_)) => {
+            let place = match s.critical_deviation_section {
+                Some(n) => {
+                    let sec = &s.deviation_sections[n - 1];
+                    format!(
+                        "in deviation section {} (MD {}&ndash;{} m, dogleg severity up to {} &deg;/30 m)",
+                        vi("critical_deviation_section", n),
+                        v(&format!("deviation_sections.{}.from_md_m", n - 1), sec.from_md_m),
+                        v(&format!("deviation_sections.{}.to_md_m", n - 1), sec.to_md_m),
+                        v(&format!("deviation_sections.{}.max_dls_deg_per_30m", n - 1), sec.max_dls_deg_per_30m),
+                    )
+                }
+                None => "outside the deviation sections".to_string(),
+            };
+            let _ = write!(
+                o,
+                "<b>Tubing wear life: {} years.</b> The tubing first reaches the allowed wall loss (fraction {} of the wall: {} mm of {} mm) at <b>MD {} m</b> (TVD {} m, inclination {}&deg;, dogleg severity {} &deg;/30 m), {}, on the side {}&deg; from the high side, cut by the {}s. \
+                 After {} year(s) the groove there is {} mm deep ({} % of the wall); Barlow burst pressure falls from {} MPa (new) to {} MPa, and to {} MPa at end of life.",
+                vo("tubing_life_years", s.tubing_life_years),
+                v("inputs.allowed_wall_loss", s.inputs.allowed_wall_loss),
+                v("inputs.allowed_depth_mm", s.inputs.allowed_depth_mm),
+                v("inputs.wall_thickness_mm", s.inputs.wall_thickness_mm),
+                vo("critical_md_m", s.critical_md_m),
+                vo("critical_tvd_m", s.critical_tvd_m),
+                vo("critical_inclination_deg", s.critical_inclination_deg),
+                vo("critical_dls_deg_per_30m", s.critical_dls_deg_per_30m),
+                place,
+                vo("critical_angle_from_high_side_deg", s.critical_angle_from_high_side_deg),
+                escape(s.critical_body.as_deref().unwrap_or("body")),
+                v("year", year),
+                vo("wall_loss_after_year_mm", s.wall_loss_after_year_mm),
+                vo("wall_loss_after_year_percent", s.wall_loss_after_year_percent),
+                v("burst_pressure_new_mpa", s.burst_pressure_new_mpa),
+                vo("burst_pressure_after_year_mpa", s.burst_pressure_after_year_mpa),
+                v("burst_pressure_end_of_life_mpa", s.burst_pressure_end_of_life_mpa),
+            );
+        }
+        _ => o.push_str("<b>No tubing wear predicted:</b> no node slid against the tubing under load in the simulated cycles."),
+    }
+    o.push_str("</div>\n");
+    let i = &s.inputs;
+    let _ = writeln!(
+        o,
+        "<p><b>Inputs that drive the life:</b> tubing wear factor {} 1/psi against couplings, {} 1/psi against the rod body (coupling wear factor {} 1/psi); \
+         stroke {} m at {} strokes/min, running {} of the year ({} cycles per year); largest side load per coupling {} N ({} lbf) at MD {} m; \
+         tubing {} mm ID / {} mm OD, yield strength {} MPa. The life scales as 1 / (wear factor &times; side load &times; stroke &times; speed &times; runtime).</p>",
+        v("inputs.tubing_wear_factor_per_psi", i.tubing_wear_factor_per_psi),
+        v("inputs.rod_body_wear_factor_per_psi", i.rod_body_wear_factor_per_psi),
+        v("inputs.coupling_wear_factor_per_psi", i.coupling_wear_factor_per_psi),
+        v("inputs.stroke_m", i.stroke_m),
+        v("inputs.speed_spm", i.speed_spm),
+        v("inputs.runtime_fraction", i.runtime_fraction),
+        v("inputs.cycles_per_year", i.cycles_per_year),
+        v("max_side_load_per_coupling_n", s.max_side_load_per_coupling_n),
+        v("max_side_load_per_coupling_lbf", s.max_side_load_per_coupling_lbf),
+        vo("max_side_load_md_m", s.max_side_load_md_m),
+        v("inputs.tubing_id_mm", i.tubing_id_mm),
+        v("inputs.tubing_od_mm", i.tubing_od_mm),
+        v("inputs.yield_strength_mpa", i.yield_strength_mpa),
+    );
+
+    // Well summary.
+    section(&mut o, "well", "Well");
+    o.push_str("<table><tr><th class=\"l\">taper</th><th>rod diameter</th><th>length</th><th>rod length</th><th>coupling OD</th><th>coupling length</th></tr>");
+    for (k, t) in well.rods.iter().enumerate() {
+        let _ = write!(
+            o,
+            "<tr><td class=\"l\">{} ({})</td><td>{}</td><td>{:.1} m</td><td>{:.2} m</td><td>{}</td><td>{:.3} m</td></tr>",
+            k + 1,
+            match t.kind {
+                rodwear_well::RodKind::Rod => "rods",
+                rodwear_well::RodKind::SinkerBar => "sinker bars",
+            },
+            mm(t.diameter),
+            t.length,
+            t.rod_length,
+            mm(t.coupling_diameter),
+            t.coupling_length
+        );
+    }
+    o.push_str("</table>\n");
+    let _ = writeln!(
+        o,
+        "<p>Tubing {} ID, {} OD; pump plunger {}, fillage {:.2}; fluid density {:.0} kg/m&sup3;; {} unit, stroke {:.2} m, {:.2} strokes/min; survey to MD {:.1} m ({} stations). Guides in well.toml: {}.</p>",
+        mm(well.tubing.inner_diameter),
+        mm(well.tubing.outer_diameter),
+        mm(well.pump.plunger_diameter),
+        well.pump.fillage,
+        well.fluid.density,
+        match well.unit.kind {
+            rodwear_well::UnitKind::Harmonic => "harmonic",
+            rodwear_well::UnitKind::Conventional(_) => "conventional (API 11E)",
+            rodwear_well::UnitKind::Measured { .. } => "measured-motion",
+        },
+        well.unit.stroke,
+        well.unit.speed * 60.0,
+        well.survey.stations.last().map_or(0.0, |st| st.md),
+        well.survey.stations.len(),
+        if well.guides.is_empty() { "none".to_string() } else { format!("{} interval(s)", well.guides.len()) }
+    );
+
+    // Trajectory.
+    section(&mut o, "trajectory", "Trajectory and dogleg severity");
+    let t = &input.trajectory;
+    let plan: Vec<(f64, f64)> = t.iter().map(|r| (r.east, r.north)).collect();
+    let hd: Vec<(f64, f64)> = t
+        .iter()
+        .map(|r| ((r.north * r.north + r.east * r.east).sqrt(), r.tvd))
+        .collect();
+    o.push_str("<div class=\"grid\">");
+    figure(
+        &mut o,
+        &LinePlot::new("Plan view", "East (m)", "North (m)")
+            .line("well path", thin(&plan, MAX_POINTS))
+            .equal_aspect()
+            .size(520.0, 420.0)
+            .to_svg(),
+        "Plan view of the smooth trajectory.",
+    );
+    figure(
+        &mut o,
+        &LinePlot::new("Vertical section", "Horizontal displacement (m)", "TVD (m)")
+            .line("well path", thin(&hd, MAX_POINTS))
+            .invert_y()
+            .size(520.0, 420.0)
+            .to_svg(),
+        "Horizontal displacement from the wellhead against true vertical depth.",
+    );
+    o.push_str("</div>");
+    let dls: Vec<(f64, f64)> = t
+        .iter()
+        .map(|r| (r.dls.to_degrees() * 30.0, r.md))
+        .collect();
+    let inc: Vec<(f64, f64)> = t
+        .iter()
+        .map(|r| (r.inclination.to_degrees(), r.md))
+        .collect();
+    let mut dls_plot = LinePlot::new(
+        "Dogleg severity",
+        "Dogleg severity (deg/30 m)",
+        "Measured depth (m)",
+    )
+    .line("DLS", pool_max_x(&dls, MAX_POINTS))
+    .invert_y()
+    .size(520.0, 520.0);
+    for sec in &s.deviation_sections {
+        dls_plot = dls_plot.hline(sec.from_md_m, &format!("section {} top", sec.number));
+    }
+    if let Some(md) = s.critical_md_m {
+        dls_plot = dls_plot.hline(md, "critical depth");
+    }
+    o.push_str("<div class=\"grid\">");
+    figure(&mut o, &dls_plot.to_svg(), "Dogleg severity of the survey against MD; deviation sections (DLS >= 1 deg/30 m) and the critical depth marked.");
+    figure(
+        &mut o,
+        &LinePlot::new("Inclination", "Inclination (deg)", "Measured depth (m)")
+            .line("inclination", thin(&inc, MAX_POINTS))
+            .invert_y()
+            .size(520.0, 520.0)
+            .to_svg(),
+        "Inclination against MD.",
+    );
+    o.push_str("</div>");
+    o.push_str("<table><tr><th>deviation section</th><th>from MD (m)</th><th>to MD (m)</th><th>max DLS (deg/30 m)</th></tr>");
+    for (k, sec) in s.deviation_sections.iter().enumerate() {
+        let _ = write!(
+            o,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            vi(&format!("deviation_sections.{k}.number"), sec.number),
+            v(&format!("deviation_sections.{k}.from_md_m"), sec.from_md_m),
+            v(&format!("deviation_sections.{k}.to_md_m"), sec.to_md_m),
+            v(
+                &format!("deviation_sections.{k}.max_dls_deg_per_30m"),
+                sec.max_dls_deg_per_30m
+            )
+        );
+    }
+    o.push_str("</table></section>\n");
+
+    // Cards.
+    section(&mut o, "cards", "Dynamometer cards");
+    let c = &input.run.cards;
+    let surf: Vec<(f64, f64)> = c
+        .polished_rod_position
+        .iter()
+        .zip(&c.polished_rod_load)
+        .map(|(x, y)| (*x, y / 1e3))
+        .collect();
+    let pump: Vec<(f64, f64)> = c
+        .pump_position
+        .iter()
+        .zip(&c.pump_load)
+        .map(|(x, y)| (*x, y / 1e3))
+        .collect();
+    o.push_str("<div class=\"grid\">");
+    figure(
+        &mut o,
+        &LinePlot::new(
+            "Surface card",
+            "Polished-rod position (m)",
+            "Polished-rod load (kN)",
+        )
+        .line("surface", thin(&surf, MAX_POINTS))
+        .size(520.0, 380.0)
+        .to_svg(),
+        "Polished-rod load against position over the simulated cycles.",
+    );
+    figure(
+        &mut o,
+        &LinePlot::new("Pump card", "Pump position (m)", "Pump load (kN)")
+            .line("pump", thin(&pump, MAX_POINTS))
+            .size(520.0, 380.0)
+            .to_svg(),
+        "Load on the bottom of the string against plunger position.",
+    );
+    o.push_str("</div></section>\n");
+
+    // Axial force.
+    section(&mut o, "axial", "Axial-force envelope and compression zone");
+    let ax = &input.run.axial;
+    let compressed: Vec<f64> = ax.iter().filter(|a| a.min < 0.0).map(|a| a.x).collect();
+    let mut axial_plot = LinePlot::new(
+        "Effective axial force envelope",
+        "Effective axial force (kN)",
+        "Rod position (m)",
+    )
+    .line("minimum", ax.iter().map(|a| (a.min / 1e3, a.x)).collect())
+    .line("mean", ax.iter().map(|a| (a.mean / 1e3, a.x)).collect())
+    .line("maximum", ax.iter().map(|a| (a.max / 1e3, a.x)).collect())
+    .vline(0.0, "zero")
+    .invert_y()
+    .size(720.0, 520.0);
+    if let Some(top) = compressed.first() {
+        axial_plot = axial_plot.hline(*top, "compression from here");
+    }
+    figure(&mut o, &axial_plot.to_svg(), "Minimum, mean and maximum effective axial force over the cycle (tension positive) against rod position (MD at the bottom of the stroke).");
+    match (compressed.first(), compressed.last()) {
+        (Some(a), Some(b)) => {
+            let _ = writeln!(o, "<p>The string is in effective compression during part of the stroke from rod position {a:.1} m to {b:.1} m (the bottom section, downstroke): buckling and vibration there drive impacts.</p>");
+        }
+        _ => o.push_str("<p>No effective compression anywhere on the string during the cycle.</p>"),
+    }
+    o.push_str("</section>\n");
+
+    // Side load per coupling.
+    section(&mut o, "sideload", "Side load per coupling");
+    let loads = side_load_per_coupling(wear);
+    let pts: Vec<(f64, f64)> = loads.iter().map(|c| (c.side_load, c.mean_md)).collect();
+    figure(
+        &mut o,
+        &LinePlot::new("Side load per coupling", "Time-mean side load per rod joint (N)", "Measured depth (m)")
+            .markers("couplings", pts)
+            .vline(input.options.guide_threshold, "guide threshold")
+            .invert_y()
+            .size(720.0, 520.0)
+            .to_svg(),
+        "Time-mean contact force of each rod joint (coupling, rod body and guides of the joint), at the coupling's mean MD.",
+    );
+    let _ = writeln!(
+        o,
+        "<p>Guide threshold {} N ({} lbf). Largest side load per coupling {} N at MD {} m.</p></section>",
+        v("guide_threshold_n", s.guide_threshold_n),
+        v("guide_threshold_lbf", s.guide_threshold_lbf),
+        v("max_side_load_per_coupling_n", s.max_side_load_per_coupling_n),
+        vo("max_side_load_md_m", s.max_side_load_md_m)
+    );
+
+    // Contact map.
+    section(&mut o, "contactmap", "Contact force over depth and time");
+    let m = &input.run.contact_map;
+    let (mx, my, mv) = pool_map(&m.time, &m.x, &m.force_per_length, 120, 110);
+    if !mx.is_empty() {
+        figure(
+            &mut o,
+            &Heatmap::new("Contact force", "Time (s)", "Rod position (m)", "Contact force (N/m)", mx, my, mv)
+                .invert_y()
+                .size(760.0, 520.0)
+                .to_svg(),
+            "Contact force per length of every node over the simulated cycles (block maxima of the samples).",
+        );
+    } else {
+        o.push_str("<p>No contact-force history recorded.</p>");
+    }
+    o.push_str("</section>\n");
+
+    // Wall loss and life.
+    section(
+        &mut o,
+        "wallloss",
+        &format!("Tubing wall loss after {year} year(s)"),
+    );
+    let depth_pts: Vec<(f64, f64)> = wear
+        .bins
+        .iter()
+        .map(|b| (1e3 * b.depth_after(year, wear.bore_radius), b.md))
+        .collect();
+    let mut wall_plot = LinePlot::new(
+        &format!("Wall loss after {year} year(s)"),
+        "Groove depth (mm)",
+        "Measured depth (m)",
+    )
+    .line("as given", pool_max_x(&depth_pts, MAX_POINTS))
+    .vline(wear.allowed_depth * 1e3, "allowed")
+    .invert_y()
+    .size(720.0, 560.0);
+    if let Some(g) = &input.guided {
+        let gp: Vec<(f64, f64)> = g
+            .wear
+            .bins
+            .iter()
+            .map(|b| (1e3 * b.depth_after(year, g.wear.bore_radius), b.md))
+            .collect();
+        wall_plot = wall_plot.line("with recommended guides", pool_max_x(&gp, MAX_POINTS));
+    }
+    figure(&mut o, &wall_plot.to_svg(), "Depth of the deepest groove of each 0.5 m of tubing (exact crescent of the body that cut it), clearance kept fixed.");
+    o.push_str("</section>\n");
+
+    section(&mut o, "life", "Wear life against depth");
+    let life_pts: Vec<(f64, f64)> = wear
+        .bins
+        .iter()
+        .map(|b| {
+            (
+                b.life_years.map_or(f64::NAN, |l| l.min(LIFE_PLOT_CAP)),
+                b.md,
+            )
+        })
+        .collect();
+    let pooled = pool_min_x(&life_pts, MAX_POINTS);
+    figure(
+        &mut o,
+        &LinePlot::new("Wear life", "Years to the allowed wall loss", "Measured depth (m)")
+            .markers("life", pooled)
+            .invert_y()
+            .size(720.0, 560.0)
+            .to_svg(),
+        &format!("Years until the groove reaches the allowed wall loss, per 0.5 m of tubing (drawn at {LIFE_PLOT_CAP} years when longer; unworn tubing not drawn)."),
+    );
+    o.push_str("</section>\n");
+
+    // Critical table.
+    section(&mut o, "critical", "The ten most critical depths");
+    o.push_str("<table><tr><th>rank</th><th>MD (m)</th><th>life (years)</th><th>wall loss after the year (mm)</th><th>angle from high side (deg)</th><th>deviation section</th></tr>");
+    for (k, e) in s.critical_depths.iter().enumerate() {
+        let _ = write!(
+            o,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            vi(&format!("critical_depths.{k}.rank"), e.rank),
+            v(&format!("critical_depths.{k}.md_m"), e.md_m),
+            v(&format!("critical_depths.{k}.life_years"), e.life_years),
+            v(&format!("critical_depths.{k}.wall_loss_mm"), e.wall_loss_mm),
+            v(
+                &format!("critical_depths.{k}.angle_from_high_side_deg"),
+                e.angle_from_high_side_deg
+            ),
+            e.in_deviation_section.map_or_else(
+                || "&ndash;".to_string(),
+                |n| vi(&format!("critical_depths.{k}.in_deviation_section"), n)
+            )
+        );
+    }
+    o.push_str(
+        "</table><p class=\"small\">Worst 0.5 m bins at least 9 m (one rod) apart.</p></section>\n",
+    );
+
+    // Guides.
+    section(&mut o, "guides", "Where rod guides would help");
+    if s.recommended_guides.is_empty() {
+        let _ = writeln!(
+            o,
+            "<p>No rod joint carries a time-mean side load above the threshold of {} N: no guides recommended.</p>",
+            v("guide_threshold_n", s.guide_threshold_n)
+        );
+    } else {
+        o.push_str("<p>Guides are recommended on the rods around every coupling whose side load exceeds the threshold. Intervals are rod positions (MD of the rod at the bottom of the stroke).</p>");
+        o.push_str("<table><tr><th>from (m)</th><th>to (m)</th><th>couplings above threshold</th><th>max side load (N)</th><th>guides per rod</th><th>guide OD (mm)</th><th>guide length (m)</th><th>guide/tubing wear factor (1/psi)</th></tr>");
+        for (k, g) in s.recommended_guides.iter().enumerate() {
+            let _ = write!(
+                o,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                v(&format!("recommended_guides.{k}.from_md_m"), g.from_md_m),
+                v(&format!("recommended_guides.{k}.to_md_m"), g.to_md_m),
+                vi(&format!("recommended_guides.{k}.couplings_above_threshold"), g.couplings_above_threshold),
+                v(&format!("recommended_guides.{k}.max_side_load_n"), g.max_side_load_n),
+                vi(&format!("recommended_guides.{k}.per_rod"), g.per_rod as usize),
+                v(&format!("recommended_guides.{k}.guide_od_mm"), g.guide_od_mm),
+                v(&format!("recommended_guides.{k}.guide_length_m"), g.guide_length_m),
+                v(&format!("recommended_guides.{k}.guide_wear_factor_per_psi"), g.guide_wear_factor_per_psi),
+            );
+        }
+        o.push_str("</table>");
+    }
+    match &s.with_guides {
+        Some(w) => {
+            let _ = writeln!(
+                o,
+                "<div class=\"good\"><b>With the recommended guides</b> (same dynamics re-run with the guides as contact nodes): groove growth at the critical depth MD {} m falls from {} to {} mm&sup2;/year, a <b>{} % reduction</b> of the tubing wear there; wall loss after {} year(s) there {} mm instead of {} mm. Tubing life with guides: {} years (critical MD {} m).</div>",
+                vo("critical_md_m", s.critical_md_m),
+                v("with_guides.wear_area_at_critical_without_mm2_per_year", w.wear_area_at_critical_without_mm2_per_year),
+                v("with_guides.wear_area_at_critical_with_mm2_per_year", w.wear_area_at_critical_with_mm2_per_year),
+                v("with_guides.wear_reduction_at_critical_percent", w.wear_reduction_at_critical_percent),
+                v("year", year),
+                v("with_guides.wall_loss_at_critical_with_mm", w.wall_loss_at_critical_with_mm),
+                v("with_guides.wall_loss_at_critical_without_mm", w.wall_loss_at_critical_without_mm),
+                vo("with_guides.tubing_life_years", w.tubing_life_years),
+                vo("with_guides.critical_md_m", w.critical_md_m),
+            );
+        }
+        None if !s.recommended_guides.is_empty() => {
+            o.push_str("<p>The comparison run with guides was not made.</p>");
+        }
+        None => {}
+    }
+    o.push_str("</section>\n");
+
+    // Method.
+    section(&mut o, "method", "Method and assumptions");
+    let _ = writeln!(
+        o,
+        "<ul>\
+<li>Contact work of every coupling, rod and guide node: contact force &times; axial sliding distance, per transverse step, laid on the tubing at the node's MD s<sub>w</sub>(t) over the MD swept in the step, by side of the hole.</li>\
+<li>Wear law (White-Dawson / Archard): groove area per length of tubing = wear factor &times; side force per length &times; sliding distance (worn volume = wear factor &times; frictional energy).</li>\
+<li>Groove depth from the exact crescent cut by a round body (coupling, rod body or guide) into the bore, by inverting the lens area; a groove is taken as wide as the crescent at the allowed depth, collecting the neighbouring 10&deg; sectors.</li>\
+<li>Per-cycle wear is extrapolated over operating time (365.25 days &times; runtime fraction). The clearance is kept fixed: the groove is not grown into the dynamics and the dynamics are not re-run as the tubing wears.</li>\
+<li>Burst pressure by Barlow, P = 2 Y t / OD, with the remaining wall t at the critical depth.</li>\
+<li>Coupling wear: coupling wear factor &times; the coupling's frictional energy, as a uniform loss of coupling radius; largest {} mm/year.</li>\
+<li>Guide wear of the guides themselves is not modelled.</li></ul></section>",
+        v("max_coupling_radial_wear_mm_per_year", s.max_coupling_radial_wear_mm_per_year)
+    );
+    o.push_str("</body></html>\n");
+    o
+}
+
+/// Keep at most `n` of the finite points `(x, md)`: in runs along the series, the point of
+/// smallest x (the shortest life survives the downsampling).
+fn pool_min_x(points: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    let finite: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.0.is_finite()).collect();
+    if finite.len() <= n || n == 0 {
+        return finite;
+    }
+    let chunk = finite.len().div_ceil(n);
+    finite
+        .chunks(chunk)
+        .filter_map(|c| c.iter().copied().min_by(|a, b| a.0.total_cmp(&b.0)))
+        .collect()
+}

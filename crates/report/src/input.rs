@@ -1,0 +1,100 @@
+//! What a report is made from: plain data, independent of how it was computed (the sim
+//! pipeline in [`crate::pipeline`] fills it; tests fill it with synthetic data).
+
+use rodwear_wear::WearResult;
+use rodwear_well::{GuideSpec, Well};
+
+use crate::guides::GuideRecommendation;
+
+/// The trajectory sampled along MD.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryRow {
+    /// MD, m.
+    pub md: f64,
+    /// North, east, TVD, m.
+    pub north: f64,
+    pub east: f64,
+    pub tvd: f64,
+    /// Inclination and azimuth, rad.
+    pub inclination: f64,
+    pub azimuth: f64,
+    /// Dogleg severity, rad/m.
+    pub dls: f64,
+}
+
+/// Dynamometer cards over the simulated cycles.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Cards {
+    /// Time, s.
+    pub time: Vec<f64>,
+    /// Polished-rod position (m, down from the top of the stroke) and load (N).
+    pub polished_rod_position: Vec<f64>,
+    pub polished_rod_load: Vec<f64>,
+    /// Pump position (m) and load (N).
+    pub pump_position: Vec<f64>,
+    pub pump_load: Vec<f64>,
+}
+
+/// Axial-force envelope at one rod position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxialRow {
+    /// Rod coordinate (MD at the bottom of the stroke), m.
+    pub x: f64,
+    /// Minimum, maximum and mean effective axial force over the cycle, N (tension positive).
+    pub min: f64,
+    pub max: f64,
+    pub mean: f64,
+}
+
+/// Contact force per length over time and rod position.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ContactMap {
+    /// Sample times, s (increasing).
+    pub time: Vec<f64>,
+    /// Rod coordinates of the rows, m (increasing).
+    pub x: Vec<f64>,
+    /// `force_per_length[ix_row * time.len() + it]`, N/m.
+    pub force_per_length: Vec<f64>,
+}
+
+/// Options of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportOptions {
+    /// Operating years at which the wall loss is shown (`--year`), default 1.
+    pub year: f64,
+    /// Side load per coupling above which guides are recommended, N.
+    pub guide_threshold: f64,
+}
+
+/// One simulated configuration (the well as given, or with guides).
+#[derive(Debug, Clone)]
+pub struct RunView {
+    /// Transverse model number (1, 2, 3).
+    pub model: u8,
+    /// Number of simulated (reported) cycles.
+    pub cycles: u32,
+    /// Period of one stroke, s.
+    pub period: f64,
+    pub cards: Cards,
+    pub axial: Vec<AxialRow>,
+    pub contact_map: ContactMap,
+    pub wear: WearResult,
+}
+
+/// The well re-run with the recommended guides.
+#[derive(Debug, Clone)]
+pub struct GuidedRun {
+    pub guides: Vec<GuideSpec>,
+    pub wear: WearResult,
+}
+
+/// Everything a report needs.
+#[derive(Debug, Clone)]
+pub struct ReportInput {
+    pub well: Well,
+    pub options: ReportOptions,
+    pub trajectory: Vec<TrajectoryRow>,
+    pub run: RunView,
+    pub recommendation: GuideRecommendation,
+    pub guided: Option<GuidedRun>,
+}

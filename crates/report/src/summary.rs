@@ -1,0 +1,345 @@
+//! The numbers of a report, computed once: summary.json is this struct serialised, and the
+//! HTML prints the same fields (each tagged with `data-key="<json path>"`), so the two can
+//! never disagree. Values are rounded to 5 significant digits here, before either is written.
+
+use serde::Serialize;
+
+use rodwear_wear::{crescent, life, ContactBody, WearResult};
+
+use crate::guides::{side_load_per_coupling, CouplingLoad};
+use crate::input::{ReportInput, TrajectoryRow};
+
+const PSI: f64 = 6_894.757_293_168_361;
+const LBF: f64 = 4.448_221_615_260_5;
+/// Dogleg severity that makes an interval a deviation section: 1 deg / 30 m.
+pub const DEVIATION_DLS: f64 = std::f64::consts::PI / 180.0 / 30.0;
+
+/// Round to `n` significant digits (through the decimal representation, so that the printed
+/// value is exactly the stored one).
+pub fn sig(x: f64, n: usize) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{:.*e}", n.saturating_sub(1), x)
+        .parse()
+        .unwrap_or(x)
+}
+
+fn r(x: f64) -> f64 {
+    sig(x, 5)
+}
+
+/// A deviation section: a contiguous MD interval with dogleg severity >= 1 deg/30 m (gaps under
+/// 30 m are bridged).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DeviationSection {
+    pub number: usize,
+    pub from_md_m: f64,
+    pub to_md_m: f64,
+    pub max_dls_deg_per_30m: f64,
+}
+
+/// Find the deviation sections of a sampled trajectory.
+pub fn deviation_sections(rows: &[TrajectoryRow]) -> Vec<DeviationSection> {
+    let mut raw: Vec<(f64, f64, f64)> = Vec::new();
+    let mut current: Option<(f64, f64, f64)> = None;
+    for row in rows {
+        if row.dls >= DEVIATION_DLS {
+            current = Some(match current {
+                Some((a, _, m)) => (a, row.md, m.max(row.dls)),
+                None => (row.md, row.md, row.dls),
+            });
+        } else if let Some(c) = current.take() {
+            raw.push(c);
+        }
+    }
+    if let Some(c) = current {
+        raw.push(c);
+    }
+    let mut merged: Vec<(f64, f64, f64)> = Vec::new();
+    for s in raw {
+        match merged.last_mut() {
+            Some(last) if s.0 - last.1 < 30.0 => {
+                last.1 = s.1;
+                last.2 = last.2.max(s.2);
+            }
+            _ => merged.push(s),
+        }
+    }
+    merged
+        .into_iter()
+        .enumerate()
+        .map(|(k, (a, b, m))| DeviationSection {
+            number: k + 1,
+            from_md_m: r(a),
+            to_md_m: r(b),
+            max_dls_deg_per_30m: r(m.to_degrees() * 30.0),
+        })
+        .collect()
+}
+
+/// The inputs that drive the wear life.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WearInputs {
+    pub tubing_wear_factor_per_psi: f64,
+    pub rod_body_wear_factor_per_psi: f64,
+    pub coupling_wear_factor_per_psi: f64,
+    pub runtime_fraction: f64,
+    pub allowed_wall_loss: f64,
+    pub stroke_m: f64,
+    pub speed_spm: f64,
+    pub cycles_per_year: f64,
+    pub tubing_id_mm: f64,
+    pub tubing_od_mm: f64,
+    pub wall_thickness_mm: f64,
+    pub allowed_depth_mm: f64,
+    pub yield_strength_mpa: f64,
+    pub transverse_model: u8,
+    pub simulated_cycles: u32,
+}
+
+/// One of the most critical depths.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalEntry {
+    pub rank: usize,
+    pub md_m: f64,
+    pub life_years: f64,
+    pub wall_loss_mm: f64,
+    pub angle_from_high_side_deg: f64,
+    pub in_deviation_section: Option<usize>,
+}
+
+/// A recommended guide interval.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GuideEntry {
+    /// Rod coordinate = MD at the bottom of the stroke, m.
+    pub from_md_m: f64,
+    pub to_md_m: f64,
+    pub couplings_above_threshold: usize,
+    pub max_side_load_n: f64,
+    pub per_rod: u32,
+    pub guide_od_mm: f64,
+    pub guide_length_m: f64,
+    pub guide_wear_factor_per_psi: f64,
+}
+
+/// The well re-run with the recommended guides.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WithGuides {
+    /// Life of the guided well, years (null: no wear left).
+    pub tubing_life_years: Option<f64>,
+    pub critical_md_m: Option<f64>,
+    /// Groove area growth per year at the unguided critical depth, mm2: without and with.
+    pub wear_area_at_critical_without_mm2_per_year: f64,
+    pub wear_area_at_critical_with_mm2_per_year: f64,
+    /// Wall loss after `year` years at the unguided critical depth, mm: without and with.
+    pub wall_loss_at_critical_without_mm: f64,
+    pub wall_loss_at_critical_with_mm: f64,
+    /// 100 x (1 - with / without) of the groove area (worn volume) at the critical depth.
+    pub wear_reduction_at_critical_percent: f64,
+}
+
+/// summary.json.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    pub well: String,
+    /// Operating years the wall loss refers to.
+    pub year: f64,
+    /// Years until the first groove reaches the allowed wall loss (null: no wear).
+    pub tubing_life_years: Option<f64>,
+    pub critical_md_m: Option<f64>,
+    pub critical_tvd_m: Option<f64>,
+    pub critical_inclination_deg: Option<f64>,
+    pub critical_dls_deg_per_30m: Option<f64>,
+    pub critical_angle_from_high_side_deg: Option<f64>,
+    /// Body that cuts the critical groove ("coupling", "rod", "guide").
+    pub critical_body: Option<String>,
+    /// Number of the deviation section holding the critical depth.
+    pub critical_deviation_section: Option<usize>,
+    pub wall_loss_after_year_mm: Option<f64>,
+    pub wall_loss_after_year_percent: Option<f64>,
+    pub burst_pressure_new_mpa: f64,
+    pub burst_pressure_after_year_mpa: Option<f64>,
+    pub burst_pressure_end_of_life_mpa: f64,
+    pub max_side_load_per_coupling_n: f64,
+    pub max_side_load_per_coupling_lbf: f64,
+    pub max_side_load_md_m: Option<f64>,
+    pub max_coupling_radial_wear_mm_per_year: f64,
+    pub guide_threshold_n: f64,
+    pub guide_threshold_lbf: f64,
+    pub inputs: WearInputs,
+    pub deviation_sections: Vec<DeviationSection>,
+    pub critical_depths: Vec<CriticalEntry>,
+    pub recommended_guides: Vec<GuideEntry>,
+    pub with_guides: Option<WithGuides>,
+}
+
+fn section_of(sections: &[DeviationSection], md: f64) -> Option<usize> {
+    sections
+        .iter()
+        .find(|s| md >= s.from_md_m - 1e-9 && md <= s.to_md_m + 1e-9)
+        .map(|s| s.number)
+}
+
+/// The trajectory row nearest to `md`.
+fn row_at(rows: &[TrajectoryRow], md: f64) -> Option<&TrajectoryRow> {
+    rows.iter()
+        .min_by(|a, b| (a.md - md).abs().total_cmp(&(b.md - md).abs()))
+}
+
+/// Which kind of body cuts a groove of radius `radius`, by the nearest node radius.
+fn body_of(wear: &WearResult, radius: f64) -> Option<ContactBody> {
+    wear.nodes
+        .iter()
+        .min_by(|a, b| {
+            (a.radius - radius)
+                .abs()
+                .total_cmp(&(b.radius - radius).abs())
+        })
+        .map(|n| n.body)
+}
+
+/// Compute the summary of a report.
+pub fn summarize(input: &ReportInput) -> Summary {
+    let well = &input.well;
+    let wear = &input.run.wear;
+    let year = input.options.year;
+    let sections = deviation_sections(&input.trajectory);
+    let loads: Vec<CouplingLoad> = side_load_per_coupling(wear);
+    let max_load = loads
+        .iter()
+        .max_by(|a, b| a.side_load.total_cmp(&b.side_load));
+    let crit = wear.critical.as_ref();
+    let crit_row = crit.and_then(|c| row_at(&input.trajectory, c.md));
+    let depth_year = crit.map(|c| wear.bins[c.bin].depth_after(year, wear.bore_radius));
+    let wall = wear.wall_thickness;
+    let y = wear.yield_strength;
+    let od = wear.outer_diameter;
+    let period = input.run.period;
+
+    let critical_depths = wear
+        .most_critical(10, 9.0)
+        .into_iter()
+        .enumerate()
+        .map(|(k, b)| CriticalEntry {
+            rank: k + 1,
+            md_m: r(b.md),
+            life_years: r(b.life_years.unwrap_or(f64::INFINITY)),
+            wall_loss_mm: r(1e3 * b.depth_after(year, wear.bore_radius)),
+            angle_from_high_side_deg: r(b.angle_from_high_side.to_degrees()),
+            in_deviation_section: section_of(&sections, b.md),
+        })
+        .collect();
+
+    let recommended_guides = input
+        .recommendation
+        .intervals
+        .iter()
+        .zip(&input.recommendation.guides)
+        .map(|(i, g)| GuideEntry {
+            from_md_m: r(i.from_x),
+            to_md_m: r(i.to_x),
+            couplings_above_threshold: i.couplings,
+            max_side_load_n: r(i.max_side_load),
+            per_rod: g.per_rod,
+            guide_od_mm: r(g.outer_diameter * 1e3),
+            guide_length_m: r(g.length),
+            guide_wear_factor_per_psi: r(g.wear_factor * PSI),
+        })
+        .collect();
+
+    let with_guides = match (&input.guided, crit) {
+        (Some(g), Some(c)) => {
+            let without = &wear.bins[c.bin];
+            let with = g.wear.bins.get(c.bin);
+            let a0 = without.area_per_year;
+            let a1 = with.map_or(0.0, |b| b.area_per_year);
+            Some(WithGuides {
+                tubing_life_years: g.wear.tubing_life_years.map(r),
+                critical_md_m: g.wear.critical.as_ref().map(|c| r(c.md)),
+                wear_area_at_critical_without_mm2_per_year: r(a0 * 1e6),
+                wear_area_at_critical_with_mm2_per_year: r(a1 * 1e6),
+                wall_loss_at_critical_without_mm: r(
+                    1e3 * without.depth_after(year, wear.bore_radius)
+                ),
+                wall_loss_at_critical_with_mm: r(
+                    1e3 * with.map_or(0.0, |b| b.depth_after(year, g.wear.bore_radius))
+                ),
+                wear_reduction_at_critical_percent: r(if a0 > 0.0 {
+                    100.0 * (1.0 - a1 / a0)
+                } else {
+                    0.0
+                }),
+            })
+        }
+        _ => None,
+    };
+
+    let s = &well.wear;
+    Summary {
+        well: well.name.clone(),
+        year,
+        tubing_life_years: wear.tubing_life_years.map(r),
+        critical_md_m: crit.map(|c| r(c.md)),
+        critical_tvd_m: crit_row.map(|t| r(t.tvd)),
+        critical_inclination_deg: crit_row.map(|t| r(t.inclination.to_degrees())),
+        critical_dls_deg_per_30m: crit_row.map(|t| r(t.dls.to_degrees() * 30.0)),
+        critical_angle_from_high_side_deg: crit.map(|c| r(c.angle_from_high_side.to_degrees())),
+        critical_body: crit
+            .and_then(|c| body_of(wear, c.groove_radius))
+            .map(|b| b.as_str().to_string()),
+        critical_deviation_section: crit.and_then(|c| section_of(&sections, c.md)),
+        wall_loss_after_year_mm: depth_year.map(|d| r(d * 1e3)),
+        wall_loss_after_year_percent: depth_year.map(|d| r(100.0 * d / wall)),
+        burst_pressure_new_mpa: r(life::barlow_burst_pressure(y, wall, od) / 1e6),
+        burst_pressure_after_year_mpa: depth_year
+            .map(|d| r(life::barlow_burst_pressure(y, wall - d, od) / 1e6)),
+        burst_pressure_end_of_life_mpa: r(life::barlow_burst_pressure(
+            y,
+            wall - wear.allowed_depth,
+            od,
+        ) / 1e6),
+        max_side_load_per_coupling_n: r(max_load.map_or(0.0, |c| c.side_load)),
+        max_side_load_per_coupling_lbf: r(max_load.map_or(0.0, |c| c.side_load / LBF)),
+        max_side_load_md_m: max_load.map(|c| r(c.mean_md)),
+        max_coupling_radial_wear_mm_per_year: r(loads
+            .iter()
+            .map(|c| c.radial_loss_per_year)
+            .fold(0.0, f64::max)
+            * 1e3),
+        guide_threshold_n: r(input.options.guide_threshold),
+        guide_threshold_lbf: r(input.options.guide_threshold / LBF),
+        inputs: WearInputs {
+            tubing_wear_factor_per_psi: r(s.tubing_wear_factor * PSI),
+            rod_body_wear_factor_per_psi: r(s.rod_body_wear_factor * PSI),
+            coupling_wear_factor_per_psi: r(s.coupling_wear_factor * PSI),
+            runtime_fraction: r(s.runtime_fraction),
+            allowed_wall_loss: r(s.allowed_wall_loss),
+            stroke_m: r(well.unit.stroke),
+            speed_spm: r(well.unit.speed * 60.0),
+            cycles_per_year: r(if period > 0.0 {
+                wear.operating_seconds_per_year / period
+            } else {
+                0.0
+            }),
+            tubing_id_mm: r(well.tubing.inner_diameter * 1e3),
+            tubing_od_mm: r(well.tubing.outer_diameter * 1e3),
+            wall_thickness_mm: r(wall * 1e3),
+            allowed_depth_mm: r(wear.allowed_depth * 1e3),
+            yield_strength_mpa: r(y / 1e6),
+            transverse_model: input.run.model,
+            simulated_cycles: input.run.cycles,
+        },
+        deviation_sections: sections,
+        critical_depths,
+        recommended_guides,
+        with_guides,
+    }
+}
+
+/// The groove area at the allowed depth for the critical groove, m2 (for the report's text).
+pub fn allowed_area(wear: &WearResult) -> Option<f64> {
+    wear.critical
+        .as_ref()
+        .map(|c| crescent::groove_area(c.groove_radius, wear.bore_radius, wear.allowed_depth))
+}
