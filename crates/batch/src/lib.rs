@@ -1,1 +1,55 @@
-//! rodwear-batch (to be written).
+//! rodwear-batch: many runs at once, over the wells of a field and the designs to compare.
+//!
+//! - [`Manifest`]: the runs (TOML with sweeps, or CSV), each a well plus overrides of any
+//!   well.toml value by dotted key, applied to the TOML before typed parsing
+//!   ([`overrides`]), so units and validation stay the well parser's.
+//! - [`run_batch`]: runs a manifest (or one [`Shard`] of it) on a local rayon pool with a
+//!   [`Runner`], one staged-then-renamed folder per run with a completion marker holding the
+//!   SHA-256 of the run's resolved inputs; a re-run reuses unchanged complete runs, so an
+//!   interrupted batch resumes. Writes batch.csv / batch.json atomically ([`table`]).
+//! - [`merge`]: joins the batch.csv files of a manifest's shards (Slurm arrays, Kubernetes
+//!   indexed jobs: see `batches/README.md`).
+//! - [`SimRunner`]: the real run, `rodwear_sim` on a well loaded with overrides.
+//!
+//! A failed run (bad well, divergence, even a panic) is recorded with its error and the batch
+//! goes on; only problems of the manifest itself stop the batch before it starts.
+
+pub mod exec;
+pub mod hash;
+pub mod manifest;
+pub mod merge;
+pub mod overrides;
+pub mod progress;
+pub mod runner;
+pub mod table;
+
+use std::path::PathBuf;
+
+pub use exec::{run_batch, BatchOptions, BatchOutcome};
+pub use manifest::{Cycles, Manifest, Override, RunSpec, Shard};
+pub use merge::{merge, MergeOutcome};
+pub use progress::{summary_table, Observer, Quiet, StderrProgress};
+pub use runner::{Prepared, RunError, RunMetrics, Runner};
+pub use table::{RunRecord, RunStatus};
+
+use rodwear_well::InputError;
+
+/// Why a batch (not one of its runs) could not go on.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// The manifest, or a shard's batch output given to merge, is wrong: exit status 2.
+    #[error("{0}")]
+    Input(InputError),
+    /// Another live process writes into the same output folder.
+    #[error("{}: another `rodwear batch` (pid {pid}) is writing into this folder; wait for it, or use another --out", out.display())]
+    Locked { out: PathBuf, pid: u32 },
+    /// The output folder cannot be written.
+    #[error("{}: {message}", path.display())]
+    Io { path: PathBuf, message: String },
+}
+
+impl From<InputError> for BatchError {
+    fn from(e: InputError) -> Self {
+        BatchError::Input(e)
+    }
+}

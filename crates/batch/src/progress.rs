@@ -1,0 +1,265 @@
+//! Progress while a batch runs, and the summary table at the end.
+//!
+//! [`StderrProgress`] prints one line per finished run (`[  12/120] ok  <id>  3.2 s | 11 ok,
+//! 1 failed, 0 skipped | ETA 5 min`) so a log file (Slurm, Kubernetes) can be followed with
+//! `tail -f`; on a terminal the line is rewritten in place and only failures stay on screen.
+//! The ETA is the elapsed time per computed run (reused runs cost nothing) times the runs
+//! left; with N workers it already includes the parallel speed-up.
+
+use std::io::{IsTerminal, Write};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use crate::table::{fmt_num, RunRecord, RunStatus};
+
+/// Notified as a batch goes. Called from worker threads.
+pub trait Observer: Sync {
+    /// `total` runs in the manifest, `to_run` in this shard, on `jobs` workers.
+    fn started(&self, total: usize, to_run: usize, jobs: usize) {
+        let _ = (total, to_run, jobs);
+    }
+    /// One run ended.
+    fn finished(&self, record: &RunRecord) {
+        let _ = record;
+    }
+}
+
+/// Observes nothing.
+pub struct Quiet;
+impl Observer for Quiet {}
+
+#[derive(Default)]
+struct State {
+    to_run: usize,
+    done: usize,
+    ok: usize,
+    failed: usize,
+    skipped: usize,
+    started: Option<Instant>,
+}
+
+/// Progress on stderr.
+pub struct StderrProgress {
+    state: Mutex<State>,
+    tty: bool,
+}
+
+impl Default for StderrProgress {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl StderrProgress {
+    pub fn new() -> Self {
+        StderrProgress {
+            state: Mutex::new(State::default()),
+            tty: std::io::stderr().is_terminal(),
+        }
+    }
+}
+
+/// `42 s`, `5 min 12 s`, `3 h 05 min`.
+pub fn human_duration(s: f64) -> String {
+    if !s.is_finite() || s < 0.0 {
+        return "?".into();
+    }
+    let t = s.round() as u64;
+    if s < 60.0 {
+        format!("{s:.1} s")
+    } else if t < 3600 {
+        format!("{} min {:02} s", t / 60, t % 60)
+    } else {
+        format!("{} h {:02} min", t / 3600, (t % 3600) / 60)
+    }
+}
+
+/// The progress line after a run ends (pure, for tests).
+pub fn progress_line(
+    record: &RunRecord,
+    done: usize,
+    to_run: usize,
+    counts: (usize, usize, usize),
+    eta_s: Option<f64>,
+) -> String {
+    let width = to_run.to_string().len();
+    let (ok, failed, skipped) = counts;
+    let eta = match eta_s {
+        Some(e) if done < to_run => format!(" | ETA {}", human_duration(e)),
+        _ if done == to_run => " | done".to_string(),
+        _ => String::new(),
+    };
+    let mut line = format!(
+        "[{done:>width$}/{to_run}] {:<7} {} ({}) | {ok} ok, {failed} failed, {skipped} skipped{eta}",
+        record.status.as_str(),
+        record.id,
+        human_duration(record.wall_time_s),
+    );
+    if let Some(e) = &record.error {
+        line.push_str("\n    ");
+        line.push_str(e);
+    }
+    line
+}
+
+impl Observer for StderrProgress {
+    fn started(&self, total: usize, to_run: usize, jobs: usize) {
+        if let Ok(mut s) = self.state.lock() {
+            s.to_run = to_run;
+            s.started = Some(Instant::now());
+        }
+        let part = if to_run == total {
+            String::new()
+        } else {
+            format!(" (this shard's part of {total})")
+        };
+        eprintln!("batch: {to_run} runs{part} on {jobs} worker(s)");
+    }
+
+    fn finished(&self, record: &RunRecord) {
+        let Ok(mut s) = self.state.lock() else {
+            return;
+        };
+        s.done += 1;
+        match record.status {
+            RunStatus::Ok => s.ok += 1,
+            RunStatus::Failed => s.failed += 1,
+            RunStatus::Skipped => s.skipped += 1,
+        }
+        let computed = s.ok + s.failed;
+        let left = s.to_run - s.done;
+        let eta = match (s.started, computed) {
+            (Some(t), c) if c > 0 => Some(t.elapsed().as_secs_f64() / c as f64 * left as f64),
+            _ => None,
+        };
+        let line = progress_line(
+            record,
+            s.done,
+            s.to_run,
+            (s.ok, s.failed, s.skipped),
+            eta,
+        );
+        let mut err = std::io::stderr().lock();
+        if self.tty {
+            // Rewrite the line in place; keep failures on screen.
+            let _ = write!(err, "\r\x1b[2K");
+            if record.status == RunStatus::Failed || s.done == s.to_run {
+                let _ = writeln!(err, "{line}");
+            } else {
+                let _ = write!(err, "{line}");
+            }
+        } else {
+            let _ = writeln!(err, "{line}");
+        }
+        let _ = err.flush();
+    }
+}
+
+/// The summary printed at the end: counts, then a table of the runs (all of them up to 30;
+/// beyond that the failures and the 10 shortest tubing lives, the wells to look at first).
+pub fn summary_table(records: &[RunRecord], wall_time_s: f64) -> String {
+    let count = |st: RunStatus| records.iter().filter(|r| r.status == st).count();
+    let mut out = format!(
+        "batch: {} runs: {} ok, {} failed, {} skipped (unchanged, reused) in {}\n",
+        records.len(),
+        count(RunStatus::Ok),
+        count(RunStatus::Failed),
+        count(RunStatus::Skipped),
+        human_duration(wall_time_s)
+    );
+    let mut shown: Vec<&RunRecord> = records.iter().collect();
+    let mut note = None;
+    if shown.len() > 30 {
+        let mut by_life: Vec<&RunRecord> = records.iter().filter(|r| r.metrics.is_some()).collect();
+        by_life.sort_by(|a, b| {
+            let la = a.metrics.map_or(f64::INFINITY, |m| m.tubing_life_years);
+            let lb = b.metrics.map_or(f64::INFINITY, |m| m.tubing_life_years);
+            la.total_cmp(&lb).then(a.index.cmp(&b.index))
+        });
+        let mut pick: Vec<&RunRecord> = by_life.into_iter().take(10).collect();
+        pick.extend(
+            records
+                .iter()
+                .filter(|r| r.status == RunStatus::Failed)
+                .take(20),
+        );
+        pick.sort_by_key(|r| r.index);
+        pick.dedup_by_key(|r| r.index);
+        note = Some(format!(
+            "({} of {} runs shown: the 10 shortest tubing lives and the failures; all in batch.csv)\n",
+            pick.len(),
+            records.len()
+        ));
+        shown = pick;
+    }
+    let headers = [
+        "run",
+        "run_id",
+        "status",
+        "tubing life (yr)",
+        "critical MD (m)",
+        "peak PRL (kN)",
+        "max side load (N)",
+        "wall (s)",
+    ];
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    for r in &shown {
+        let m = r.metrics;
+        let num = |v: Option<f64>, digits: usize| {
+            v.map_or(String::new(), |v| {
+                if v.is_finite() {
+                    format!("{v:.digits$}")
+                } else {
+                    fmt_num(v)
+                }
+            })
+        };
+        rows.push(vec![
+            (r.index + 1).to_string(),
+            r.id.clone(),
+            r.status.as_str().into(),
+            num(m.map(|m| m.tubing_life_years), 2),
+            num(m.map(|m| m.critical_md_m), 1),
+            num(m.map(|m| m.peak_polished_rod_load_n / 1000.0), 2),
+            num(m.map(|m| m.max_side_load_n), 1),
+            format!("{:.2}", r.wall_time_s),
+        ]);
+    }
+    let mut widths: Vec<usize> = headers.iter().map(|h| h.len()).collect();
+    for row in &rows {
+        for (w, c) in widths.iter_mut().zip(row) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let fmt_row = |cells: Vec<String>| {
+        let mut line = String::new();
+        for (i, (c, w)) in cells.iter().zip(&widths).enumerate() {
+            if i > 0 {
+                line.push_str("  ");
+            }
+            // Text left, numbers right.
+            if i == 1 || i == 2 {
+                line.push_str(&format!("{c:<w$}"));
+            } else {
+                line.push_str(&format!("{c:>w$}"));
+            }
+        }
+        line.trim_end().to_string() + "\n"
+    };
+    out.push_str(&fmt_row(headers.iter().map(|h| h.to_string()).collect()));
+    for row in rows {
+        out.push_str(&fmt_row(row));
+    }
+    if let Some(n) = note {
+        out.push_str(&n);
+    }
+    for r in shown.iter().filter(|r| r.status == RunStatus::Failed) {
+        out.push_str(&format!(
+            "failed: run {} {}: {}\n",
+            r.index + 1,
+            r.id,
+            r.error.as_deref().unwrap_or("")
+        ));
+    }
+    out
+}

@@ -1,0 +1,92 @@
+//! What one run does, behind a small trait, so the batch framework (scheduling, resume,
+//! shards, tables) is tested with a fast fake and used with the real simulation
+//! ([`crate::sim_runner::SimRunner`]).
+
+use std::path::Path;
+
+use rodwear_well::InputError;
+
+use crate::manifest::RunSpec;
+
+/// The figures of one finished run that go into batch.csv. SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunMetrics {
+    /// Years until the tubing wall loss reaches the allowed fraction at the critical depth;
+    /// `f64::INFINITY` when nothing wears.
+    pub tubing_life_years: f64,
+    /// MD of the shortest tubing life, m.
+    pub critical_md_m: f64,
+    /// Peak polished-rod load, N.
+    pub peak_polished_rod_load_n: f64,
+    /// Largest side load on one contact body (coupling, guide or rod span), N.
+    pub max_side_load_n: f64,
+}
+
+impl RunMetrics {
+    /// The metrics as (column, value); the column names of batch.csv.
+    pub fn columns(&self) -> [(&'static str, f64); 4] {
+        [
+            ("tubing_life_years", self.tubing_life_years),
+            ("critical_md_m", self.critical_md_m),
+            ("peak_polished_rod_load_n", self.peak_polished_rod_load_n),
+            ("max_side_load_n", self.max_side_load_n),
+        ]
+    }
+
+    /// `Err(column)` for the first NaN: a run never reports NaN, it fails instead.
+    pub fn check_finite_or_infinite(&self) -> Result<(), &'static str> {
+        match self.columns().into_iter().find(|(_, v)| v.is_nan()) {
+            Some((c, _)) => Err(c),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Why one run failed. The batch records it and goes on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The well (or an override value) is wrong: the well parser's message, file:line: field.
+    #[error("{0}")]
+    Input(InputError),
+    /// The simulation stopped (divergence, ...): its message names where and when.
+    #[error("simulation failed: {0}")]
+    Simulation(String),
+    /// Writing the run's outputs failed.
+    #[error("cannot write outputs: {0}")]
+    Output(String),
+    /// The run panicked (a bug): caught so that the other runs go on.
+    #[error("internal error (panic): {0}")]
+    Panic(String),
+}
+
+/// A run's resolved inputs, ready to execute.
+pub struct Prepared<P> {
+    /// Canonical text of everything the result depends on (the resolved well.toml, the survey
+    /// and other files it reads, the run options). Its SHA-256 is the run's fingerprint: a
+    /// finished run is reused on a re-run only if the fingerprint is unchanged. Also written
+    /// to the run folder as `inputs.txt` for provenance.
+    pub inputs: String,
+    /// Whatever [`Runner::execute`] needs (for the real runner: the parsed `Well`).
+    pub payload: P,
+}
+
+/// One run: resolve its inputs, then execute them into an (empty, staged) output folder.
+///
+/// Implementations must be deterministic: the same `RunSpec` gives the same files and metrics,
+/// whatever thread runs it and whatever runs beside it.
+pub trait Runner: Sync {
+    type Payload: Send;
+
+    /// Resolve the run's inputs (load the well with the overrides). Cheap compared with
+    /// [`Runner::execute`]: it is called for every run, reused ones included.
+    fn prepare(&self, spec: &RunSpec) -> Result<Prepared<Self::Payload>, RunError>;
+
+    /// Run and write the output files into `dir` (flat or nested; everything in it becomes
+    /// the run's folder). `run.json` and `inputs.txt` are reserved for the framework.
+    fn execute(
+        &self,
+        spec: &RunSpec,
+        payload: Self::Payload,
+        dir: &Path,
+    ) -> Result<RunMetrics, RunError>;
+}

@@ -1,0 +1,207 @@
+//! batch.csv and batch.json: one row per run in manifest order, written atomically.
+//!
+//! batch.csv columns: `run` (1-based position in the expanded manifest), `run_id`, `well` (as
+//! written in the manifest), one column per input that differs between runs (the manifest's
+//! value as written, empty where the well's own value is used), `tubing_life_years`,
+//! `critical_md_m`, `peak_polished_rod_load_n`, `max_side_load_n`, `status` (`ok`, `failed`,
+//! `skipped` = reused from an earlier invocation with unchanged inputs), `error`, and
+//! `wall_time_s` (time the simulation took when it was computed). Numbers are written with
+//! Rust's shortest round-trip formatting, so they read back bit for bit; an infinite life
+//! (no wear) is `inf`. Failed runs leave the result cells empty.
+//!
+//! batch.json describes the table: the manifest's fingerprint, the number of runs in the
+//! whole manifest, the shard, counts. `rodwear batch merge` checks it.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::manifest::{Manifest, Shard};
+use crate::runner::RunMetrics;
+use crate::BatchError;
+
+/// Outcome of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunStatus {
+    Ok,
+    Failed,
+    /// Reused: a complete earlier result with the same input fingerprint.
+    Skipped,
+}
+
+impl RunStatus {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Failed => "failed",
+            RunStatus::Skipped => "skipped",
+        }
+    }
+}
+
+/// One row of batch.csv.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRecord {
+    /// 0-based index in the expanded manifest.
+    pub index: usize,
+    pub id: String,
+    pub status: RunStatus,
+    pub metrics: Option<RunMetrics>,
+    pub error: Option<String>,
+    /// Time the run's simulation took, s.
+    pub wall_time_s: f64,
+}
+
+/// The columns of batch.csv for a manifest.
+pub fn header(manifest: &Manifest) -> Vec<String> {
+    let mut h: Vec<String> = vec!["run".into(), "run_id".into(), "well".into()];
+    h.extend(manifest.varying.iter().cloned());
+    h.extend(
+        [
+            "tubing_life_years",
+            "critical_md_m",
+            "peak_polished_rod_load_n",
+            "max_side_load_n",
+            "status",
+            "error",
+            "wall_time_s",
+        ]
+        .map(String::from),
+    );
+    h
+}
+
+/// Columns whose values depend on timing, not on the inputs.
+pub const TIMING_COLUMNS: [&str; 1] = ["wall_time_s"];
+
+/// Format a number for the tables: shortest round-trip, `inf` for an infinite life.
+pub fn fmt_num(v: f64) -> String {
+    if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.to_string()
+    } else {
+        format!("{v}")
+    }
+}
+
+/// batch.csv text for these records (any order; written in manifest order).
+pub fn batch_csv(manifest: &Manifest, records: &[RunRecord]) -> Result<Vec<u8>, BatchError> {
+    let mut sorted: Vec<&RunRecord> = records.iter().collect();
+    sorted.sort_by_key(|r| r.index);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| BatchError::Io {
+        path: PathBuf::from("batch.csv"),
+        message: e.to_string(),
+    };
+    w.write_record(header(manifest)).map_err(csv_err)?;
+    for r in sorted {
+        let spec = manifest.runs.get(r.index).ok_or_else(|| BatchError::Io {
+            path: PathBuf::from("batch.csv"),
+            message: format!("record for run {} outside the manifest", r.index + 1),
+        })?;
+        let mut row: Vec<String> = vec![
+            (r.index + 1).to_string(),
+            r.id.clone(),
+            spec.well_label.clone(),
+        ];
+        for c in &manifest.varying {
+            row.push(manifest.input_value(spec, c));
+        }
+        match &r.metrics {
+            Some(m) => row.extend(m.columns().iter().map(|(_, v)| fmt_num(*v))),
+            None => row.extend(std::iter::repeat(String::new()).take(4)),
+        }
+        row.push(r.status.as_str().into());
+        row.push(r.error.clone().unwrap_or_default());
+        row.push(format!("{:.3}", r.wall_time_s));
+        w.write_record(&row).map_err(csv_err)?;
+    }
+    w.into_inner().map_err(|e| BatchError::Io {
+        path: PathBuf::from("batch.csv"),
+        message: e.to_string(),
+    })
+}
+
+/// Contents of batch.json.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchMeta {
+    /// Always `rodwear-batch/1`.
+    pub format: String,
+    pub rodwear_version: String,
+    pub manifest: String,
+    pub manifest_fingerprint: String,
+    /// Runs in the whole manifest.
+    pub total_runs: usize,
+    /// `K/N`, or `merged`.
+    pub shard: String,
+    /// Rows in this batch.csv.
+    pub runs: usize,
+    pub ok: usize,
+    pub failed: usize,
+    pub skipped: usize,
+    pub columns: Vec<String>,
+}
+
+pub const FORMAT: &str = "rodwear-batch/1";
+
+impl BatchMeta {
+    pub fn new(manifest: &Manifest, shard: Shard, records: &[RunRecord]) -> BatchMeta {
+        let count = |s: RunStatus| records.iter().filter(|r| r.status == s).count();
+        BatchMeta {
+            format: FORMAT.into(),
+            rodwear_version: env!("CARGO_PKG_VERSION").into(),
+            manifest: manifest.path.display().to_string(),
+            manifest_fingerprint: manifest.fingerprint.clone(),
+            total_runs: manifest.runs.len(),
+            shard: shard.to_string(),
+            runs: records.len(),
+            ok: count(RunStatus::Ok),
+            failed: count(RunStatus::Failed),
+            skipped: count(RunStatus::Skipped),
+            columns: header(manifest),
+        }
+    }
+}
+
+/// Write `bytes` to `path` whole or not at all: a temporary file in the same folder, flushed
+/// and synced, then renamed over the target.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
+    let io = |e: std::io::Error| BatchError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let dir = path.parent().unwrap_or_else(|| Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "file".into());
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    {
+        let mut f = fs::File::create(&tmp).map_err(io)?;
+        f.write_all(bytes).map_err(io)?;
+        f.sync_all().map_err(io)?;
+    }
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        io(e)
+    })
+}
+
+/// Write batch.csv and batch.json into `out`.
+pub fn write_tables(
+    out: &Path,
+    manifest: &Manifest,
+    shard: Shard,
+    records: &[RunRecord],
+) -> Result<(), BatchError> {
+    let csv = batch_csv(manifest, records)?;
+    let meta = BatchMeta::new(manifest, shard, records);
+    let json = serde_json::to_vec_pretty(&meta).map_err(|e| BatchError::Io {
+        path: out.join("batch.json"),
+        message: e.to_string(),
+    })?;
+    // batch.json first: a reader that finds batch.csv finds its description too.
+    write_atomic(&out.join("batch.json"), &json)?;
+    write_atomic(&out.join("batch.csv"), &csv)
+}
