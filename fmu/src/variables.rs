@@ -130,203 +130,172 @@ pub struct VarSpec {
     pub description: &'static str,
 }
 
-const fn var(
-    id: VarId,
-    name: &'static str,
-    vr: u32,
-    ty: VarType,
-    causality: Causality,
-    variability: Variability,
-    initial: Initial,
-    start: Option<&'static str>,
-    unit: Option<&'static str>,
-    description: &'static str,
-) -> VarSpec {
-    VarSpec {
-        id,
-        name,
-        vr,
-        count: 1,
-        ty,
-        causality,
-        variability,
-        initial,
-        start,
-        unit,
-        description,
-    }
-}
+/// Template of a fixed parameter with an exact start value.
+const PARAMETER: VarSpec = VarSpec {
+    id: VarId::Well,
+    name: "",
+    vr: 0,
+    count: 1,
+    ty: VarType::Real,
+    causality: Causality::Parameter,
+    variability: Variability::Fixed,
+    initial: Initial::Exact,
+    start: None,
+    unit: None,
+    description: "",
+};
 
-const fn output(
-    id: VarId,
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    d: &'static str,
-) -> VarSpec {
-    var(
-        id,
-        name,
-        vr,
-        VarType::Real,
-        Causality::Output,
-        Variability::Continuous,
-        Initial::Calculated,
-        None,
-        Some(unit),
-        d,
-    )
-}
+/// Template of a continuous Real output computed by the model.
+const OUTPUT: VarSpec = VarSpec {
+    causality: Causality::Output,
+    variability: Variability::Continuous,
+    initial: Initial::Calculated,
+    ..PARAMETER
+};
 
 /// The variable table, in modelDescription.xml order.
 pub const VARIABLES: &[VarSpec] = &[
-    var(
-        VarId::Well,
-        "well",
-        0,
-        VarType::String,
-        Causality::Parameter,
-        Variability::Fixed,
-        Initial::Exact,
-        Some(""),
-        None,
-        "Well folder (well.toml + survey.csv) or its well.toml; empty: the paper-example well \
-         shipped in the FMU's resources/paper-example",
-    ),
-    var(
-        VarId::Model,
-        "model",
-        1,
-        VarType::Integer,
-        Causality::Parameter,
-        Variability::Fixed,
-        Initial::Exact,
-        Some("1"),
-        None,
-        "Transverse model of the seed paper: 1, 2 or 3 (overrides [transverse] model of well.toml)",
-    ),
-    var(
-        VarId::NodeSpacing,
-        "node_spacing",
-        2,
-        VarType::Real,
-        Causality::Parameter,
-        Variability::Fixed,
-        Initial::Exact,
-        Some("0.5"),
-        Some("m"),
-        "Target transverse node spacing (overrides [transverse] node_spacing of well.toml)",
-    ),
-    var(
-        VarId::UseInternalUnit,
-        "use_internal_unit",
-        3,
-        VarType::Boolean,
-        Causality::Parameter,
-        Variability::Fixed,
-        Initial::Exact,
-        Some("true"),
-        None,
-        "true: the well's own pumping-unit model moves the polished rod; false: the input \
-         polished_rod_position does",
-    ),
-    var(
-        VarId::PolishedRodPosition,
-        "polished_rod_position",
-        4,
-        VarType::Real,
-        Causality::Input,
-        Variability::Continuous,
-        Initial::Unspecified,
-        Some("0"),
-        Some("m"),
-        "Polished-rod position, positive down from the top of the stroke (used when \
-         use_internal_unit = false); first-order hold, see the crate docs",
-    ),
-    output(
-        VarId::PolishedRodDisplacement,
-        "polished_rod_displacement",
-        5,
-        "m",
-        "Polished-rod position the model used, positive down from the top of the stroke",
-    ),
-    output(
-        VarId::PolishedRodLoad,
-        "polished_rod_load",
-        6,
-        "N",
-        "Polished-rod load (tension positive)",
-    ),
-    output(
-        VarId::PumpPosition,
-        "pump_position",
-        7,
-        "m",
-        "Pump plunger position, positive down from its top position",
-    ),
-    output(
-        VarId::PumpLoad,
-        "pump_load",
-        8,
-        "N",
-        "Axial load on the bottom of the rod string (tension positive)",
-    ),
-    output(
-        VarId::MaxContactForce,
-        "max_contact_force",
-        9,
-        "N/m",
-        "Largest rod-tubing contact force per length over all nodes at this instant",
-    ),
-    output(
-        VarId::MaxContactMd,
-        "max_contact_md",
-        10,
-        "m",
-        "Measured depth of the node carrying max_contact_force (0 when no node is in contact)",
-    ),
-    var(
-        VarId::CouplingsInContact,
-        "couplings_in_contact",
-        11,
-        VarType::Integer,
-        Causality::Output,
-        Variability::Discrete,
-        Initial::Calculated,
-        None,
-        None,
-        "Number of coupling nodes touching the tubing at this instant",
-    ),
-    output(
-        VarId::TubingWearDepthMax,
-        "tubing_wear_depth_max",
-        12,
-        "m",
-        "Tubing wear groove depth accumulated since the start of the run, at its deepest point",
-    ),
-    var(
-        VarId::ContactBinLength,
-        "contact_bin_length",
-        13,
-        VarType::Real,
-        Causality::CalculatedParameter,
-        Variability::Fixed,
-        Initial::Calculated,
-        None,
-        Some("m"),
-        "Length of each contact_force[i] MD bin: rod-string length / number of bins; bin i \
-         covers MD [(i-1), i) x contact_bin_length",
-    ),
     VarSpec {
+        id: VarId::Well,
+        name: "well",
+        vr: 0,
+        ty: VarType::String,
+        start: Some(""),
+        description: "Well folder (well.toml + survey.csv) or its well.toml; empty: the \
+                      paper-example well shipped in the FMU's resources/paper-example",
+        ..PARAMETER
+    },
+    VarSpec {
+        id: VarId::Model,
+        name: "model",
+        vr: 1,
+        ty: VarType::Integer,
+        start: Some("1"),
+        description: "Transverse model of the seed paper: 1, 2 or 3 (overrides [transverse] \
+                      model of well.toml)",
+        ..PARAMETER
+    },
+    VarSpec {
+        id: VarId::NodeSpacing,
+        name: "node_spacing",
+        vr: 2,
+        start: Some("0.5"),
+        unit: Some("m"),
+        description: "Target transverse node spacing (overrides [transverse] node_spacing of \
+                      well.toml)",
+        ..PARAMETER
+    },
+    VarSpec {
+        id: VarId::UseInternalUnit,
+        name: "use_internal_unit",
+        vr: 3,
+        ty: VarType::Boolean,
+        start: Some("true"),
+        description: "true: the well's own pumping-unit model moves the polished rod; false: \
+                      the input polished_rod_position does",
+        ..PARAMETER
+    },
+    VarSpec {
+        id: VarId::PolishedRodPosition,
+        name: "polished_rod_position",
+        vr: 4,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: Initial::Unspecified,
+        start: Some("0"),
+        unit: Some("m"),
+        description: "Polished-rod position, positive down from the top of the stroke (used \
+                      when use_internal_unit = false); first-order hold, see the crate docs",
+        ..PARAMETER
+    },
+    VarSpec {
+        id: VarId::PolishedRodDisplacement,
+        name: "polished_rod_displacement",
+        vr: 5,
+        unit: Some("m"),
+        description: "Polished-rod position the model used, positive down from the top of the \
+                      stroke",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::PolishedRodLoad,
+        name: "polished_rod_load",
+        vr: 6,
+        unit: Some("N"),
+        description: "Polished-rod load (tension positive)",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::PumpPosition,
+        name: "pump_position",
+        vr: 7,
+        unit: Some("m"),
+        description: "Pump plunger position, positive down from its top position",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::PumpLoad,
+        name: "pump_load",
+        vr: 8,
+        unit: Some("N"),
+        description: "Axial load on the bottom of the rod string (tension positive)",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::MaxContactForce,
+        name: "max_contact_force",
+        vr: 9,
+        unit: Some("N/m"),
+        description: "Largest rod-tubing contact force per length over all nodes at this instant",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::MaxContactMd,
+        name: "max_contact_md",
+        vr: 10,
+        unit: Some("m"),
+        description: "Measured depth of the node carrying max_contact_force (0 when no node is \
+                      in contact)",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::CouplingsInContact,
+        name: "couplings_in_contact",
+        vr: 11,
+        ty: VarType::Integer,
+        variability: Variability::Discrete,
+        description: "Number of coupling nodes touching the tubing at this instant",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::TubingWearDepthMax,
+        name: "tubing_wear_depth_max",
+        vr: 12,
+        unit: Some("m"),
+        description: "Tubing wear groove depth accumulated since the start of the run, at its \
+                      deepest point",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::ContactBinLength,
+        name: "contact_bin_length",
+        vr: 13,
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        unit: Some("m"),
+        description: "Length of each contact_force[i] MD bin: rod-string length / number of \
+                      bins; bin i covers MD [(i-1), i) x contact_bin_length",
+        ..OUTPUT
+    },
+    VarSpec {
+        id: VarId::ContactForce,
+        name: "contact_force",
+        vr: 100,
         count: CONTACT_BINS,
-        ..output(
-            VarId::ContactForce,
-            "contact_force",
-            100,
-            "N/m",
-            "Contact force per length averaged over MD bin i (sum of node force x node length \
-             over the nodes in the bin, divided by contact_bin_length)",
-        )
+        unit: Some("N/m"),
+        description: "Contact force per length averaged over MD bin i (sum of node force x \
+                      node length over the nodes in the bin, divided by contact_bin_length)",
+        ..OUTPUT
     },
 ];
 

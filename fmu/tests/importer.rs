@@ -1,0 +1,580 @@
+//! A Rust importer: loads the built shared library with libloading and drives it through the
+//! FMI 2.0 C API only, with its own copies of the C types (written from the standard's
+//! headers, not taken from the crate), as a master would.
+
+#![allow(non_snake_case, clippy::unwrap_used)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::ptr;
+use std::sync::Mutex;
+
+type Component = *mut c_void;
+type Status = c_int;
+const OK: Status = 0;
+const ERROR: Status = 3;
+
+/// A logger with the header's variadic signature.
+type Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+
+#[repr(C)]
+struct CallbackFunctions {
+    logger: Option<Logger>,
+    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    component_environment: *mut c_void,
+}
+
+/// Messages one instance logged: (status, category, text).
+#[derive(Default, Debug)]
+struct Log {
+    messages: Mutex<Vec<(c_int, String, String)>>,
+}
+
+impl Log {
+    fn texts(&self) -> Vec<String> {
+        self.messages
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|m| m.2.clone())
+            .collect()
+    }
+    fn errors(&self) -> Vec<String> {
+        self.messages
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|m| m.0 == ERROR)
+            .map(|m| m.2.clone())
+            .collect()
+    }
+}
+
+/// The FMU calls the logger with the format "%s" and the message as the one variadic
+/// argument. Rust cannot define a C-variadic function on stable, so this logger takes that
+/// argument as a sixth named parameter; on the x86-64 System V and AArch64 Linux ABIs the
+/// variadic arguments travel exactly like named ones, which makes this a valid receiver of
+/// the call (test-only). It also checks that the format is "%s", so a `%` in a path cannot be
+/// taken for a conversion.
+unsafe extern "C" fn logger6(
+    env: *mut c_void,
+    _instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    format: *const c_char,
+    arg: *const c_char,
+) {
+    // SAFETY: env is the Log this test passed as componentEnvironment; the strings are the
+    // FMU's NUL-terminated arguments.
+    let (log, format, category) = unsafe {
+        (
+            &*(env as *const Log),
+            CStr::from_ptr(format).to_string_lossy().into_owned(),
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+        )
+    };
+    let text = if format == "%s" {
+        unsafe { CStr::from_ptr(arg) }
+            .to_string_lossy()
+            .into_owned()
+    } else {
+        format!("UNEXPECTED FORMAT {format}")
+    };
+    log.messages.lock().unwrap().push((status, category, text));
+}
+
+fn logger() -> Logger {
+    let f: unsafe extern "C" fn(
+        *mut c_void,
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const c_char,
+    ) = logger6;
+    // SAFETY: see logger6.
+    unsafe { std::mem::transmute(f) }
+}
+
+/// The FMI functions of one loaded library.
+struct Fmi {
+    _lib: libloading::Library,
+    instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> Component,
+    free_instance: unsafe extern "C" fn(Component),
+    setup_experiment: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status,
+    enter_init: unsafe extern "C" fn(Component) -> Status,
+    exit_init: unsafe extern "C" fn(Component) -> Status,
+    terminate: unsafe extern "C" fn(Component) -> Status,
+    reset: unsafe extern "C" fn(Component) -> Status,
+    get_real: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> Status,
+    get_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *mut c_int) -> Status,
+    get_string: unsafe extern "C" fn(Component, *const c_uint, usize, *mut *const c_char) -> Status,
+    set_real: unsafe extern "C" fn(Component, *const c_uint, usize, *const f64) -> Status,
+    set_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *const c_int) -> Status,
+    set_boolean: unsafe extern "C" fn(Component, *const c_uint, usize, *const c_int) -> Status,
+    set_string:
+        unsafe extern "C" fn(Component, *const c_uint, usize, *const *const c_char) -> Status,
+    do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> Status,
+    get_fmu_state: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status,
+    set_fmu_state: unsafe extern "C" fn(Component, *mut c_void) -> Status,
+    free_fmu_state: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status,
+    serialized_size: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Status,
+    get_version: unsafe extern "C" fn() -> *const c_char,
+    get_types_platform: unsafe extern "C" fn() -> *const c_char,
+}
+
+/// The cdylib cargo built for this test run: next to the test executable's deps folder, or in
+/// target/<profile>/.
+fn library_path() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let deps = exe.parent().unwrap();
+    let name = format!(
+        "{}rodwear{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    );
+    for dir in [deps, deps.parent().unwrap()] {
+        let p = dir.join(&name);
+        if p.exists() {
+            return p;
+        }
+    }
+    panic!("{name} not found next to {}", exe.display());
+}
+
+fn load() -> Fmi {
+    // SAFETY: loading our own cdylib, whose initialisers are Rust's.
+    unsafe {
+        let lib = libloading::Library::new(library_path()).unwrap();
+        macro_rules! sym {
+            ($name:literal) => {
+                *lib.get($name).unwrap()
+            };
+        }
+        Fmi {
+            instantiate: sym!(b"fmi2Instantiate"),
+            free_instance: sym!(b"fmi2FreeInstance"),
+            setup_experiment: sym!(b"fmi2SetupExperiment"),
+            enter_init: sym!(b"fmi2EnterInitializationMode"),
+            exit_init: sym!(b"fmi2ExitInitializationMode"),
+            terminate: sym!(b"fmi2Terminate"),
+            reset: sym!(b"fmi2Reset"),
+            get_real: sym!(b"fmi2GetReal"),
+            get_integer: sym!(b"fmi2GetInteger"),
+            get_string: sym!(b"fmi2GetString"),
+            set_real: sym!(b"fmi2SetReal"),
+            set_integer: sym!(b"fmi2SetInteger"),
+            set_boolean: sym!(b"fmi2SetBoolean"),
+            set_string: sym!(b"fmi2SetString"),
+            do_step: sym!(b"fmi2DoStep"),
+            get_fmu_state: sym!(b"fmi2GetFMUstate"),
+            set_fmu_state: sym!(b"fmi2SetFMUstate"),
+            free_fmu_state: sym!(b"fmi2FreeFMUstate"),
+            serialized_size: sym!(b"fmi2SerializedFMUstateSize"),
+            get_version: sym!(b"fmi2GetVersion"),
+            get_types_platform: sym!(b"fmi2GetTypesPlatform"),
+            _lib: lib,
+        }
+    }
+}
+
+/// Value references, read from the XML the library's own crate writes (so the test follows
+/// the table rather than copying numbers).
+fn vr(name: &str) -> c_uint {
+    let xml = rodwear::model_description_xml();
+    let needle = format!("name=\"{name}\" valueReference=\"");
+    let start = xml
+        .find(&needle)
+        .unwrap_or_else(|| panic!("{name} not in XML"))
+        + needle.len();
+    let end = start + xml[start..].find('"').unwrap();
+    xml[start..end].parse().unwrap()
+}
+
+/// The repository's wells/ folder, laid out like the FMU's resources/ (paper-example inside).
+fn wells_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("RODWEAR_FMU_TEST_RESOURCES") {
+        return PathBuf::from(d);
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../wells")
+        .canonicalize()
+        .unwrap()
+}
+
+fn resource_uri() -> CString {
+    CString::new(format!("file://{}", wells_dir().display())).unwrap()
+}
+
+/// One instance with its own log.
+struct Instance<'a> {
+    fmi: &'a Fmi,
+    c: Component,
+    log: Box<Log>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl<'a> Instance<'a> {
+    fn new(fmi: &'a Fmi, name: &str, guid: &str) -> Result<Self, Box<Log>> {
+        let log = Box::new(Log::default());
+        let callbacks = Box::new(CallbackFunctions {
+            logger: Some(logger()),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*log as *const Log as *mut c_void,
+        });
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(guid).unwrap();
+        let c = unsafe {
+            (fmi.instantiate)(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                resource_uri().as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        if c.is_null() {
+            return Err(log);
+        }
+        Ok(Instance {
+            fmi,
+            c,
+            log,
+            _callbacks: callbacks,
+        })
+    }
+
+    fn set_real(&self, name: &str, x: f64) -> Status {
+        unsafe { (self.fmi.set_real)(self.c, &vr(name), 1, &x) }
+    }
+    fn set_integer(&self, name: &str, x: i32) -> Status {
+        unsafe { (self.fmi.set_integer)(self.c, &vr(name), 1, &x) }
+    }
+    fn set_boolean(&self, name: &str, x: bool) -> Status {
+        unsafe { (self.fmi.set_boolean)(self.c, &vr(name), 1, &(x as c_int)) }
+    }
+    fn set_string(&self, name: &str, s: &str) -> Status {
+        let s = CString::new(s).unwrap();
+        let p = s.as_ptr();
+        unsafe { (self.fmi.set_string)(self.c, &vr(name), 1, &p) }
+    }
+    fn real(&self, name: &str) -> f64 {
+        let mut x = f64::NAN;
+        assert_eq!(
+            unsafe { (self.fmi.get_real)(self.c, &vr(name), 1, &mut x) },
+            OK,
+            "get {name}"
+        );
+        x
+    }
+    fn integer(&self, name: &str) -> i32 {
+        let mut x = -1;
+        assert_eq!(
+            unsafe { (self.fmi.get_integer)(self.c, &vr(name), 1, &mut x) },
+            OK
+        );
+        x
+    }
+    fn string(&self, name: &str) -> String {
+        let mut p: *const c_char = ptr::null();
+        assert_eq!(
+            unsafe { (self.fmi.get_string)(self.c, &vr(name), 1, &mut p) },
+            OK
+        );
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+    fn setup(&self, start: f64) -> Status {
+        unsafe { (self.fmi.setup_experiment)(self.c, 0, 0.0, start, 0, 0.0) }
+    }
+    fn init(&self) -> Status {
+        let s = unsafe { (self.fmi.enter_init)(self.c) };
+        if s != OK {
+            return s;
+        }
+        unsafe { (self.fmi.exit_init)(self.c) }
+    }
+    fn step(&self, t: f64, h: f64) -> Status {
+        unsafe { (self.fmi.do_step)(self.c, t, h, 1) }
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        unsafe { (self.fmi.free_instance)(self.c) }
+    }
+}
+
+/// Outputs recorded at each communication point.
+fn record(inst: &Instance, t0: f64, steps: &[f64]) -> Vec<[f64; 4]> {
+    let mut t = t0;
+    let mut out = Vec::new();
+    for &h in steps {
+        assert_eq!(inst.step(t, h), OK, "{:?}", inst.log.errors());
+        t += h;
+        out.push([
+            inst.real("polished_rod_load"),
+            inst.real("pump_load"),
+            inst.real("max_contact_force"),
+            inst.real("tubing_wear_depth_max"),
+        ]);
+    }
+    out
+}
+
+fn same_bits(a: &[[f64; 4]], b: &[[f64; 4]]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()))
+}
+
+fn guid() -> String {
+    rodwear::guid()
+}
+
+#[test]
+fn version_and_platform() {
+    let fmi = load();
+    unsafe {
+        assert_eq!(CStr::from_ptr((fmi.get_version)()).to_str().unwrap(), "2.0");
+        assert_eq!(
+            CStr::from_ptr((fmi.get_types_platform)()).to_str().unwrap(),
+            "default"
+        );
+    }
+}
+
+#[test]
+fn lifecycle_parameters_steps_and_outputs() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap_or_else(|l| panic!("{:?}", l.texts()));
+    assert_eq!(inst.set_integer("model", 2), OK);
+    assert_eq!(inst.set_real("node_spacing", 0.5), OK);
+    let well = wells_dir().join("paper-example");
+    let well_str = well.to_str().unwrap();
+    assert_eq!(inst.set_string("well", well_str), OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK, "{:?}", inst.log.errors());
+    // strings come back as set, and the pointer stays valid until the next set
+    assert_eq!(inst.string("well"), well_str);
+    assert_eq!(inst.integer("model"), 2);
+    let rows = record(&inst, 0.0, &[0.01; 50]);
+    assert!(rows.iter().flatten().all(|x| x.is_finite()));
+    assert!(inst.real("contact_bin_length") > 0.0);
+    assert!(inst.integer("couplings_in_contact") >= 0);
+    assert_eq!(unsafe { (fmi.terminate)(inst.c) }, OK);
+    assert!(inst.log.errors().is_empty());
+}
+
+#[test]
+fn wrong_guid_gives_null_and_a_message() {
+    let fmi = load();
+    let log = match Instance::new(&fmi, "a", "{00000000-0000-0000-0000-000000000000}") {
+        Ok(_) => panic!("instantiated with a wrong GUID"),
+        Err(log) => log,
+    };
+    let errors = log.errors();
+    assert_eq!(errors.len(), 1);
+    assert!(
+        errors[0].contains("GUID") && errors[0].contains(&guid()),
+        "{errors:?}"
+    );
+}
+
+#[test]
+fn missing_well_folder_is_an_error_naming_the_path() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    // a '%' in the path must come through verbatim: the logger format is "%s"
+    let missing = "/nonexistent/rodwear-%s-well";
+    assert_eq!(inst.set_string("well", missing), OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), ERROR);
+    let errors = inst.log.errors();
+    assert!(errors.iter().any(|e| e.contains(missing)), "{errors:?}");
+    // the instance is in the error state: stepping is refused, reset leads out
+    assert_eq!(inst.step(0.0, 0.01), ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.string_after_reset(), "");
+}
+
+impl Instance<'_> {
+    /// After fmi2Reset the string parameter is back at its start value (read in init mode).
+    fn string_after_reset(&self) -> String {
+        assert_eq!(self.setup(0.0), OK);
+        assert_eq!(unsafe { (self.fmi.enter_init)(self.c) }, OK);
+        self.string("well")
+    }
+}
+
+#[test]
+fn illegal_call_sequences_are_errors_not_crashes() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    // doStep before initialisation
+    assert_eq!(inst.step(0.0, 0.01), ERROR);
+    assert!(inst
+        .log
+        .errors()
+        .last()
+        .unwrap()
+        .contains("illegal call sequence"));
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // reading before initialisation mode
+    let mut x = 0.0;
+    assert_eq!(
+        unsafe { (fmi.get_real)(inst.c, &vr("polished_rod_load"), 1, &mut x) },
+        ERROR
+    );
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // setting an output
+    assert_eq!(inst.set_real("polished_rod_load", 1.0), ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // an out-of-range parameter value
+    assert_eq!(inst.set_integer("model", 4), ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // an unknown value reference
+    assert_eq!(unsafe { (fmi.set_real)(inst.c, &9999, 1, &1.0) }, ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // null pointers
+    assert_eq!(
+        unsafe { (fmi.set_real)(inst.c, ptr::null(), 1, &1.0) },
+        ERROR
+    );
+    assert_eq!(
+        unsafe { (fmi.do_step)(ptr::null_mut(), 0.0, 0.01, 1) },
+        ERROR
+    );
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // a proper run, then a negative and a zero step, then a step at the wrong time
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert_eq!(inst.step(0.0, 0.01), OK);
+    assert_eq!(inst.step(0.01, -0.01), ERROR);
+    assert!(inst.log.errors().last().unwrap().contains("-0.01"));
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert_eq!(inst.step(0.0, 0.0), ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert_eq!(inst.step(0.5, 0.01), ERROR);
+    // parameters cannot change after initialisation
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert_eq!(inst.set_integer("model", 2), ERROR);
+    // serialisation is not supported: an error with a message
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    let mut size = 0usize;
+    assert_eq!(
+        unsafe { (fmi.serialized_size)(inst.c, ptr::null_mut(), &mut size) },
+        ERROR
+    );
+    assert!(inst.log.errors().last().unwrap().contains("not supported"));
+    // every error was logged, each once (the null component has no logger to report to)
+    assert_eq!(inst.log.errors().len(), 11, "{:?}", inst.log.errors());
+}
+
+fn driven_run(fmi: &Fmi, name: &str, model: i32, steps: &[f64]) -> Vec<[f64; 4]> {
+    let inst = Instance::new(fmi, name, &guid()).unwrap();
+    assert_eq!(inst.set_integer("model", model), OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    record(&inst, 0.0, steps)
+}
+
+#[test]
+fn two_instances_in_one_process_give_the_results_of_each_alone() {
+    let fmi = load();
+    let steps = [0.01; 100];
+    let alone_1 = driven_run(&fmi, "one", 1, &steps);
+    let alone_3 = driven_run(&fmi, "three", 3, &steps);
+    let a = Instance::new(&fmi, "a", &guid()).unwrap();
+    let b = Instance::new(&fmi, "b", &guid()).unwrap();
+    assert_eq!(a.set_integer("model", 1), OK);
+    assert_eq!(b.set_integer("model", 3), OK);
+    for inst in [&a, &b] {
+        assert_eq!(inst.setup(0.0), OK);
+        assert_eq!(inst.init(), OK);
+    }
+    let mut t = 0.0;
+    let (mut ra, mut rb) = (Vec::new(), Vec::new());
+    for &h in &steps {
+        ra.extend(record(&a, t, &[h]));
+        rb.extend(record(&b, t, &[h]));
+        t += h;
+    }
+    assert!(same_bits(&ra, &alone_1));
+    assert!(same_bits(&rb, &alone_3));
+}
+
+#[test]
+fn reset_then_a_second_run_gives_the_first_runs_results() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    let steps: Vec<f64> = (0..80).map(|i| 0.004 + 0.002 * (i % 5) as f64).collect();
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    let first = record(&inst, 0.0, &steps);
+    assert_eq!(unsafe { (fmi.terminate)(inst.c) }, OK);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    let second = record(&inst, 0.0, &steps);
+    assert!(same_bits(&first, &second));
+}
+
+#[test]
+fn fmu_state_rolls_back() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    record(&inst, 0.0, &[0.01; 30]);
+    let mut state: *mut c_void = ptr::null_mut();
+    assert_eq!(unsafe { (fmi.get_fmu_state)(inst.c, &mut state) }, OK);
+    let first = record(&inst, 0.3, &[0.01; 30]);
+    assert_eq!(unsafe { (fmi.set_fmu_state)(inst.c, state) }, OK);
+    let again = record(&inst, 0.3, &[0.01; 30]);
+    assert!(same_bits(&first, &again));
+    assert_eq!(unsafe { (fmi.free_fmu_state)(inst.c, &mut state) }, OK);
+    assert!(state.is_null());
+}
+
+#[test]
+fn input_drives_the_polished_rod_when_the_internal_unit_is_off() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    assert_eq!(inst.set_boolean("use_internal_unit", false), OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    // a ramp at 0.3 m/s: with the first-order hold the rod follows it without lag
+    let h = 0.01;
+    let mut t = 0.0;
+    for _ in 0..100 {
+        assert_eq!(inst.set_real("polished_rod_position", 0.3 * t), OK);
+        assert_eq!(inst.step(t, h), OK);
+        t += h;
+        let d = inst.real("polished_rod_displacement");
+        if t > 2.0 * h {
+            assert!((d - 0.3 * t).abs() < 1e-9, "t {t}: {d}");
+        }
+    }
+}
