@@ -4,6 +4,8 @@
 //! Axis convention (the only one in rodwear): north, east, down. MD positive down from the
 //! wellhead.
 
+pub mod csv_input;
+pub mod defaults;
 pub mod error;
 pub mod model;
 pub mod survey;
@@ -16,4 +18,4 @@ pub use survey::{Station, Survey};
 pub use trajectory::{Trajectory, TrajectoryPoint};
 
 pub mod parse;
-pub use parse::{load_well, parse_survey};
+pub use parse::{load_well, parse_survey, parse_well};

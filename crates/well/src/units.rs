@@ -126,7 +126,11 @@ const UNITS: &[(&str, Dimension, f64)] = &[
     ("Pa*s", Dimension::Viscosity, 1.0),
     ("mPa*s", Dimension::Viscosity, 1e-3),
     ("cP", Dimension::Viscosity, 1e-3),
-    ("lbf*s/ft2", Dimension::DampingPerLength, LBF / (FOOT * FOOT)),
+    (
+        "lbf*s/ft2",
+        Dimension::DampingPerLength,
+        LBF / (FOOT * FOOT),
+    ),
     ("kg/m", Dimension::LinearDensity, 1.0),
     ("lb/ft", Dimension::LinearDensity, POUND / FOOT),
     ("deg", Dimension::Angle, std::f64::consts::PI / 180.0),
@@ -242,7 +246,10 @@ pub fn parse_quantity(text: &str, dimension: Dimension) -> Result<f64, UnitError
 /// Factor that converts an SI value into the given unit, for column headers and reports.
 pub fn factor_to_si(unit: &str) -> Option<f64> {
     let unit = normalise_unit(unit);
-    UNITS.iter().find(|(u, _, _)| *u == unit).map(|(_, _, f)| *f)
+    UNITS
+        .iter()
+        .find(|(u, _, _)| *u == unit)
+        .map(|(_, _, f)| *f)
 }
 
 #[cfg(test)]
@@ -255,12 +262,36 @@ mod tests {
 
     #[test]
     fn field_units_convert_to_si() {
-        assert!(close(parse_quantity("0.875 in", Dimension::Length).unwrap(), 0.022225, 1e-12));
-        assert!(close(parse_quantity("30e6 psi", Dimension::Pressure).unwrap(), 2.068_427e11, 1e-6));
-        assert!(close(parse_quantity("6 spm", Dimension::StrokeRate).unwrap(), 0.1, 1e-12));
-        assert!(close(parse_quantity("62.4 lb/ft3", Dimension::Density).unwrap(), 999.55, 1e-4));
-        assert!(close(parse_quantity("1 lbf", Dimension::Force).unwrap(), 4.448_221_6, 1e-7));
-        assert!(close(parse_quantity("2 kg/m^3", Dimension::Density).unwrap(), 2.0, 1e-12));
+        assert!(close(
+            parse_quantity("0.875 in", Dimension::Length).unwrap(),
+            0.022225,
+            1e-12
+        ));
+        assert!(close(
+            parse_quantity("30e6 psi", Dimension::Pressure).unwrap(),
+            2.068_427e11,
+            1e-6
+        ));
+        assert!(close(
+            parse_quantity("6 spm", Dimension::StrokeRate).unwrap(),
+            0.1,
+            1e-12
+        ));
+        assert!(close(
+            parse_quantity("62.4 lb/ft3", Dimension::Density).unwrap(),
+            999.55,
+            1e-4
+        ));
+        assert!(close(
+            parse_quantity("1 lbf", Dimension::Force).unwrap(),
+            4.448_221_6,
+            1e-7
+        ));
+        assert!(close(
+            parse_quantity("2 kg/m^3", Dimension::Density).unwrap(),
+            2.0,
+            1e-12
+        ));
     }
 
     #[test]
@@ -272,17 +303,37 @@ mod tests {
 
     #[test]
     fn bare_number_and_unknown_unit_are_rejected() {
-        assert!(matches!(parse_quantity("22", Dimension::Length), Err(UnitError::MissingUnit { .. })));
-        assert!(matches!(parse_quantity("22 furlong", Dimension::Length), Err(UnitError::UnknownUnit { .. })));
-        assert!(matches!(parse_quantity("22 psi", Dimension::Length), Err(UnitError::WrongDimension { .. })));
-        assert!(matches!(parse_quantity("abc m", Dimension::Length), Err(UnitError::NotANumber { .. })));
+        assert!(matches!(
+            parse_quantity("22", Dimension::Length),
+            Err(UnitError::MissingUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("22 furlong", Dimension::Length),
+            Err(UnitError::UnknownUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("22 psi", Dimension::Length),
+            Err(UnitError::WrongDimension { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("abc m", Dimension::Length),
+            Err(UnitError::NotANumber { .. })
+        ));
         assert!(parse_quantity("NaN m", Dimension::Length).is_err());
         assert!(parse_quantity("inf m", Dimension::Length).is_err());
     }
 
     #[test]
     fn negative_and_exponent_numbers_parse() {
-        assert!(close(parse_quantity("-1.5e3 mm", Dimension::Length).unwrap(), -1.5, 1e-12));
-        assert!(close(parse_quantity("2E-3m", Dimension::Length).unwrap(), 2e-3, 1e-12));
+        assert!(close(
+            parse_quantity("-1.5e3 mm", Dimension::Length).unwrap(),
+            -1.5,
+            1e-12
+        ));
+        assert!(close(
+            parse_quantity("2E-3m", Dimension::Length).unwrap(),
+            2e-3,
+            1e-12
+        ));
     }
 }
