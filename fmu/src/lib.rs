@@ -18,12 +18,11 @@
 //! | `polished_rod_position` | Real | input | m | positive down from the top of the stroke |
 //! | `polished_rod_displacement` | Real | output | m | position the model used |
 //! | `polished_rod_load`, `pump_load` | Real | output | N | tension positive |
-//! | `pump_position` | Real | output | m | |
 //! | `max_contact_force` / `max_contact_md` | Real | output | N/m, m | largest contact force now, where |
 //! | `couplings_in_contact` | Integer | output | | |
 //! | `tubing_wear_depth_max` | Real | output | m | groove depth at its deepest point |
 //! | `contact_bin_length` | Real | calculatedParameter | m | string length / 20 |
-//! | `contact_force[1..20]` | Real | output | N/m | bin-averaged contact force, see [`variables::CONTACT_BINS`] |
+//! | `contact_force[1..20]` | Real | output | N/m | largest contact force per MD bin, see [`variables::CONTACT_BINS`] |
 //!
 //! Parameters are applied at `fmi2ExitInitializationMode` (a missing well folder is an
 //! `fmi2Error` there, with a logged message naming the path). The internal pumping unit's

@@ -34,7 +34,6 @@ pub enum Drive {
 pub struct Outputs {
     pub polished_rod_displacement: f64,
     pub polished_rod_load: f64,
-    pub pump_position: f64,
     pub pump_load: f64,
     pub max_contact_force: f64,
     pub max_contact_md: f64,
@@ -51,7 +50,6 @@ impl Default for Outputs {
         Outputs {
             polished_rod_displacement: 0.0,
             polished_rod_load: 0.0,
-            pump_position: 0.0,
             pump_load: 0.0,
             max_contact_force: 0.0,
             max_contact_md: 0.0,
@@ -179,7 +177,6 @@ impl CoSimModel for StandIn {
         Outputs {
             polished_rod_displacement: self.rod_top,
             polished_rod_load: self.weight + pump_load,
-            pump_position: self.pump,
             pump_load,
             max_contact_force: contact_force[0],
             max_contact_md: 0.5 * self.length / CONTACT_BINS as f64,

@@ -467,7 +467,6 @@ impl Slave {
             VarId::PolishedRodPosition => Value::Real(self.input.value),
             VarId::PolishedRodDisplacement => Value::Real(o.polished_rod_displacement),
             VarId::PolishedRodLoad => Value::Real(o.polished_rod_load),
-            VarId::PumpPosition => Value::Real(o.pump_position),
             VarId::PumpLoad => Value::Real(o.pump_load),
             VarId::MaxContactForce => Value::Real(o.max_contact_force),
             VarId::MaxContactMd => Value::Real(o.max_contact_md),

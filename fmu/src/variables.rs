@@ -7,12 +7,12 @@
 
 /// Number of measured-depth bins of the `contact_force[i]` outputs.
 ///
-/// Bin `i` (1-based) covers MD `[(i-1) L / N, i L / N)` with `L` the rod-string length (the
-/// pump's MD at the bottom of the stroke) and `N = CONTACT_BINS`; the last bin is closed at `L`.
-/// Its value is the contact force per length averaged over the bin: the sum over the
-/// transverse nodes whose current MD falls in the bin of (contact force per length x node
-/// length), divided by the bin length `L / N` (N/m). The bin length is the calculated
-/// parameter `contact_bin_length`.
+/// The bins are fixed for a run: `CONTACT_BINS` bins of equal length `contact_bin_length`
+/// from the wellhead (MD 0) down to the rod-string length (the pump's MD at the bottom of the
+/// stroke); bin `i` (1-based) covers MD `[(i-1) b, i b)` with `b = contact_bin_length`, the
+/// last bin closed at its bottom. Its value is the largest contact force per length, N/m,
+/// among the transverse nodes whose current MD lies in the bin (0 when none touches), as
+/// `rodwear_sim::Outputs::contact_force_bins_n_per_m` gives it.
 pub const CONTACT_BINS: usize = 20;
 
 /// FMI 2.0 base type of a variable.
@@ -102,7 +102,6 @@ pub enum VarId {
     PolishedRodPosition,
     PolishedRodDisplacement,
     PolishedRodLoad,
-    PumpPosition,
     PumpLoad,
     MaxContactForce,
     MaxContactMd,
@@ -226,14 +225,6 @@ pub const VARIABLES: &[VarSpec] = &[
         ..OUTPUT
     },
     VarSpec {
-        id: VarId::PumpPosition,
-        name: "pump_position",
-        vr: 7,
-        unit: Some("m"),
-        description: "Pump plunger position, positive down from its top position",
-        ..OUTPUT
-    },
-    VarSpec {
         id: VarId::PumpLoad,
         name: "pump_load",
         vr: 8,
@@ -272,8 +263,8 @@ pub const VARIABLES: &[VarSpec] = &[
         name: "tubing_wear_depth_max",
         vr: 12,
         unit: Some("m"),
-        description: "Tubing wear groove depth accumulated since the start of the run, at its \
-                      deepest point",
+        description: "Deepest tubing wear groove, at the wear rate accumulated since the \
+                      start of the run, projected to one operating year",
         ..OUTPUT
     },
     VarSpec {
@@ -293,8 +284,8 @@ pub const VARIABLES: &[VarSpec] = &[
         vr: 100,
         count: CONTACT_BINS,
         unit: Some("N/m"),
-        description: "Contact force per length averaged over MD bin i (sum of node force x \
-                      node length over the nodes in the bin, divided by contact_bin_length)",
+        description: "Largest contact force per length among the nodes now in MD bin i, \
+                      [(i-1), i) x contact_bin_length from the wellhead",
         ..OUTPUT
     },
 ];
@@ -375,7 +366,6 @@ mod tests {
             VarId::PolishedRodPosition,
             VarId::PolishedRodDisplacement,
             VarId::PolishedRodLoad,
-            VarId::PumpPosition,
             VarId::PumpLoad,
             VarId::MaxContactForce,
             VarId::MaxContactMd,
