@@ -244,6 +244,8 @@ pub struct TransverseSolver {
     k1_valid: bool,
     // Contact.
     in_contact: Vec<bool>,
+    /// On the wall and not rebounding (sustained contact, erratum 7).
+    resting: Vec<bool>,
     impulse_left: Vec<f64>,
     impulse_rate: Vec<f64>,
     force_pl: Vec<f64>,
@@ -340,6 +342,7 @@ impl TransverseSolver {
             s1: Stage::new(n),
             k1_valid: false,
             in_contact: vec![false; n],
+            resting: vec![false; n],
             impulse_left: vec![0.0; n],
             impulse_rate: vec![0.0; n],
             force_pl: vec![0.0; n],
@@ -377,6 +380,7 @@ impl TransverseSolver {
         self.time = initial.time;
         self.axial_now.copy_from(initial);
         self.in_contact.fill(false);
+        self.resting.fill(false);
         self.impulse_left.fill(0.0);
         self.impulse_rate.fill(0.0);
         self.force_pl.fill(0.0);
@@ -575,6 +579,7 @@ impl TransverseSolver {
                     self.y[k * n + i] = 0.0;
                 }
                 self.in_contact[i] = false;
+                self.resting[i] = false;
                 self.distance[i] = 0.0;
             }
             self.first_free = ff;
@@ -742,8 +747,10 @@ impl TransverseSolver {
             self.distance[i] = r;
             if r < c {
                 self.in_contact[i] = false;
+                self.resting[i] = false;
                 continue;
             }
+            let mut rebound = false;
             let (e1, e2) = (u / r, w / r);
             self.y[i] = c * e1;
             self.y[n + i] = c * e2;
@@ -759,6 +766,7 @@ impl TransverseSolver {
                     let v_th = a_n.max(0.0) * t_window + floor;
                     if vr > v_th {
                         self.impacts += 1;
+                        rebound = gamma > 0.0;
                         (m * (1.0 + gamma) * vr, -gamma * vr)
                     } else if !self.in_contact[i] {
                         (m * vr, 0.0)
@@ -775,6 +783,7 @@ impl TransverseSolver {
                 }
             }
             self.in_contact[i] = true;
+            self.resting[i] = paper || !rebound;
         }
         Ok(())
     }
@@ -798,17 +807,19 @@ impl TransverseSolver {
                 let (u, w) = (self.y[i], self.y[n + i]);
                 let c = nodes[i].clearance;
                 let (e1, e2) = (u / c, w / c);
-                let m = nodes[i].mass;
-                let a_r = self.k1[2 * n + i] * e1 + self.k1[3 * n + i] * e2;
-                let fnorm = if paper {
-                    m * a_r
-                } else {
-                    let (vu, vw) = (self.y[2 * n + i], self.y[3 * n + i]);
-                    let vr = vu * e1 + vw * e2;
-                    let vt2 = (vu * vu + vw * vw - vr * vr).max(0.0);
-                    m * (a_r + vt2 / c)
-                };
-                force += fnorm.max(0.0);
+                if self.resting[i] {
+                    let m = nodes[i].mass;
+                    let a_r = self.k1[2 * n + i] * e1 + self.k1[3 * n + i] * e2;
+                    let fnorm = if paper {
+                        m * a_r
+                    } else {
+                        let (vu, vw) = (self.y[2 * n + i], self.y[3 * n + i]);
+                        let vr = vu * e1 + vw * e2;
+                        let vt2 = (vu * vu + vw * vw - vr * vr).max(0.0);
+                        m * (a_r + vt2 / c)
+                    };
+                    force += fnorm.max(0.0);
+                }
                 let h1 = -self.s0.down1[i];
                 let h2 = -self.s0.down2[i];
                 let norm = h1.hypot(h2);
