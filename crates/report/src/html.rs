@@ -15,9 +15,23 @@ const LIFE_PLOT_CAP: f64 = 100.0;
 /// Largest number of points of one depth series in a plot (max-pooled beyond that).
 const MAX_POINTS: usize = 1200;
 
+/// A number as people read it, in the shortest form that parses back to the same f64:
+/// plain decimals between 1e-3 and 1e7, exponent notation (`2e-10`) outside.
+pub fn show(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-3..1e7).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 /// A number from the summary, tagged with its JSON path.
 fn v(key: &str, value: f64) -> String {
-    format!("<span class=\"v\" data-key=\"{key}\">{value}</span>")
+    format!(
+        "<span class=\"v\" data-key=\"{key}\">{}</span>",
+        show(value)
+    )
 }
 
 fn vo(key: &str, value: Option<f64>) -> String {

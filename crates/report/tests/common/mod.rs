@@ -4,6 +4,8 @@
 
 #![allow(dead_code, clippy::unwrap_used)]
 
+pub mod chromium;
+
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
