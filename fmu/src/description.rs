@@ -8,7 +8,7 @@
 
 use std::fmt::Write as _;
 
-use crate::variables::{scalar_variables, Causality, Initial, VarType, CONTACT_BINS};
+use crate::variables::{scalar_variables, Causality, Initial};
 
 /// FMI `modelIdentifier`: the shared library is `binaries/linux64/rodwear.so`.
 pub const MODEL_IDENTIFIER: &str = "rodwear";
@@ -169,14 +169,6 @@ pub fn guid() -> String {
 /// The complete modelDescription.xml.
 pub fn model_description_xml() -> String {
     write_description(&guid())
-}
-
-/// Number of `contact_force` bins, re-exported for the docs of the XML.
-pub const BINS: usize = CONTACT_BINS;
-
-/// Type names for messages.
-pub fn type_name(ty: VarType) -> &'static str {
-    ty.xml_element()
 }
 
 #[cfg(test)]

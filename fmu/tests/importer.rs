@@ -204,9 +204,6 @@ fn vr(name: &str) -> c_uint {
 
 /// The repository's wells/ folder, laid out like the FMU's resources/ (paper-example inside).
 fn wells_dir() -> PathBuf {
-    if let Some(d) = std::env::var_os("RODWEAR_FMU_TEST_RESOURCES") {
-        return PathBuf::from(d);
-    }
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../wells")
         .canonicalize()
@@ -577,4 +574,19 @@ fn input_drives_the_polished_rod_when_the_internal_unit_is_off() {
             assert!((d - 0.3 * t).abs() < 1e-9, "t {t}: {d}");
         }
     }
+}
+
+#[test]
+fn two_instances_on_two_threads_at_once_give_the_results_of_each_alone() {
+    let fmi = load();
+    let steps = [0.01; 100];
+    let alone_1 = driven_run(&fmi, "one", 1, &steps);
+    let alone_2 = driven_run(&fmi, "two", 2, &steps);
+    let (r1, r2) = std::thread::scope(|s| {
+        let a = s.spawn(|| driven_run(&fmi, "a", 1, &steps));
+        let b = s.spawn(|| driven_run(&fmi, "b", 2, &steps));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(same_bits(&r1, &alone_1));
+    assert!(same_bits(&r2, &alone_2));
 }
