@@ -82,7 +82,8 @@ pub struct RunMarker {
     pub run_id: String,
     /// SHA-256 of the run's resolved inputs and options.
     pub inputs_sha256: String,
-    /// Metrics as text (shortest round-trip; `inf` allowed, which JSON numbers cannot hold).
+    /// Metrics as text (shortest round-trip; `inf` allowed, which JSON numbers cannot hold;
+    /// empty: no value).
     pub tubing_life_years: String,
     pub critical_md_m: String,
     pub peak_polished_rod_load_n: String,
@@ -106,7 +107,11 @@ impl RunMarker {
     fn metrics(&self) -> Option<RunMetrics> {
         Some(RunMetrics {
             tubing_life_years: self.tubing_life_years.parse().ok()?,
-            critical_md_m: self.critical_md_m.parse().ok()?,
+            critical_md_m: if self.critical_md_m.is_empty() {
+                None
+            } else {
+                Some(self.critical_md_m.parse().ok()?)
+            },
             peak_polished_rod_load_n: self.peak_polished_rod_load_n.parse().ok()?,
             max_side_load_n: self.max_side_load_n.parse().ok()?,
         })
@@ -154,6 +159,7 @@ pub fn run_batch<R: Runner>(
     }
     fs::create_dir_all(&runs_dir).map_err(io(&runs_dir))?;
 
+    runner.check(manifest).map_err(BatchError::Input)?;
     let specs = manifest.shard(options.shard);
     observer.started(manifest.runs.len(), specs.len(), options.jobs.max(1));
     let pool = rayon::ThreadPoolBuilder::new()
@@ -293,7 +299,7 @@ fn seal(
         run_id: spec.id.clone(),
         inputs_sha256: hash.into(),
         tubing_life_years: fmt_num(metrics.tubing_life_years),
-        critical_md_m: fmt_num(metrics.critical_md_m),
+        critical_md_m: metrics.critical_md_m.map(fmt_num).unwrap_or_default(),
         peak_polished_rod_load_n: fmt_num(metrics.peak_polished_rod_load_n),
         max_side_load_n: fmt_num(metrics.max_side_load_n),
         wall_time_s: wall,

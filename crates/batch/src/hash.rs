@@ -83,7 +83,7 @@ impl Sha256 {
         let mut pad = vec![0x80u8];
         let after = (self.buffered + 1) % 64;
         let zeros = if after <= 56 { 56 - after } else { 120 - after };
-        pad.extend(std::iter::repeat(0u8).take(zeros));
+        pad.resize(1 + zeros, 0);
         pad.extend_from_slice(&bit_length.to_be_bytes());
         // `update` would add the padding to the length; compress the padding directly.
         let saved = self.length_bytes;

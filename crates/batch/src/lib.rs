@@ -21,6 +21,7 @@ pub mod merge;
 pub mod overrides;
 pub mod progress;
 pub mod runner;
+pub mod sim_runner;
 pub mod table;
 
 use std::path::PathBuf;
@@ -30,6 +31,7 @@ pub use manifest::{Cycles, Manifest, Override, RunSpec, Shard};
 pub use merge::{merge, MergeOutcome};
 pub use progress::{summary_table, Observer, Quiet, StderrProgress};
 pub use runner::{Prepared, RunError, RunMetrics, Runner};
+pub use sim_runner::SimRunner;
 pub use table::{RunRecord, RunStatus};
 
 use rodwear_well::InputError;

@@ -18,7 +18,8 @@
 //! id = "speeds"                   # optional run id (default: from the well and overrides)
 //! well = ["../wells/a", "../wells/b"]
 //! cycles = 2
-//! rods.2.diameter = "19 mm"       # arrays of tables by 1-based index (rods[2] in CSV)
+//! rods.1.diameter = "19 mm"       # arrays of tables by 0-based index (rods[1] in CSV),
+//!                                 # as the well parser names them in messages
 //! [run.sweep]                     # ... and sweeps: the cartesian product of the lists
 //! "transverse.model" = [1, 2, 3]
 //! unit.speed = ["6 spm", "8 spm"]
@@ -30,7 +31,7 @@
 //! Reserved keys in an entry: `id`, `well`, `cycles`, `sweep`; everything else is an override.
 //!
 //! **CSV** (`.csv`): a header naming `well` (required), optionally `id` and `cycles`, and any
-//! override keys (`unit.stroke`, `rods[2].diameter`); one run per row. An empty cell leaves the
+//! override keys (`unit.stroke`, `rods[1].diameter`); one run per row. An empty cell leaves the
 //! well's value. A cell is read as a TOML value when it is one (`3`, `0.3`, `true`, `"6 m"`),
 //! otherwise as a string (`5 m`). Blank lines and lines starting with `#` are skipped.
 //!
@@ -367,14 +368,7 @@ impl Manifest {
                 }
             }
             builder.add_entry(
-                base,
-                line,
-                id,
-                &wells,
-                run_cycles,
-                &defaults,
-                &fixed,
-                &sweep,
+                base, line, id, &wells, run_cycles, &defaults, &fixed, &sweep,
             )?;
         }
         builder.finish()
@@ -417,7 +411,12 @@ impl Manifest {
                     }
                 }
                 if !cols.iter().any(|c| c == "well") {
-                    return Err(err_at(path, line, "well", "the header names no `well` column"));
+                    return Err(err_at(
+                        path,
+                        line,
+                        "well",
+                        "the header names no `well` column",
+                    ));
                 }
                 header = Some((cols, line));
                 continue;
@@ -620,11 +619,9 @@ fn to_toml(v: &toml_edit::Value) -> toml::Value {
         V::Boolean(b) => toml::Value::Boolean(*b.value()),
         V::Datetime(d) => toml::Value::Datetime(*d.value()),
         V::Array(a) => toml::Value::Array(a.iter().map(to_toml).collect()),
-        V::InlineTable(t) => toml::Value::Table(
-            t.iter()
-                .map(|(k, v)| (k.to_string(), to_toml(v)))
-                .collect(),
-        ),
+        V::InlineTable(t) => {
+            toml::Value::Table(t.iter().map(|(k, v)| (k.to_string(), to_toml(v))).collect())
+        }
     }
 }
 
@@ -849,7 +846,9 @@ fn id_char(c: char) -> bool {
 }
 
 fn sanitize(s: &str) -> String {
-    s.chars().map(|c| if id_char(c) { c } else { '_' }).collect()
+    s.chars()
+        .map(|c| if id_char(c) { c } else { '_' })
+        .collect()
 }
 
 /// `paper-example`, or `paper-example_unit.stroke=5_m_transverse.model=3` for a run with its
@@ -952,15 +951,18 @@ unit.speed = ["6 spm", "8 spm"]
 
     #[test]
     fn ids_default_from_well_and_own_overrides_and_must_be_unique() {
-        let m = parse("[[run]]\nwell = \"w/x\"\n[[run]]\nwell = \"w/x/well.toml\"\nunit.stroke = \"5 m\"\n")
-            .unwrap();
+        let m = parse(
+            "[[run]]\nwell = \"w/x\"\n[[run]]\nwell = \"w/x/well.toml\"\nunit.stroke = \"5 m\"\n",
+        )
+        .unwrap();
         assert_eq!(m.runs[0].id, "x");
         assert_eq!(m.runs[1].id, "x_unit.stroke=5_m");
         let e = parse("[[run]]\nwell = \"w/x\"\n[[run]]\nwell = \"w/x\"\n").unwrap_err();
         assert_eq!(e.line, Some(3));
         assert!(e.message.contains("used twice"), "{e}");
-        let m = parse("[[run]]\nid = \"s\"\nwell = \"x\"\nsweep.unit.speed = [\"6 spm\", \"7 spm\"]\n")
-            .unwrap();
+        let m =
+            parse("[[run]]\nid = \"s\"\nwell = \"x\"\nsweep.unit.speed = [\"6 spm\", \"7 spm\"]\n")
+                .unwrap();
         assert_eq!(m.runs[0].id, "s-1");
         assert_eq!(m.runs[1].id, "s-2");
         let e = parse("[[run]]\nid = \"a/b\"\nwell = \"x\"\n").unwrap_err();
@@ -981,15 +983,18 @@ unit.speed = ["6 spm", "8 spm"]
         assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("well")));
         let e = parse("cycles = 0\n[[run]]\nwell = \"x\"\n").unwrap_err();
         assert_eq!(e.line, Some(1));
-        let e = parse("[[run]]\nwell = \"x\"\nunit.speed = \"6 spm\"\nsweep.unit.speed = [\"1 spm\"]\n")
-            .unwrap_err();
+        let e = parse(
+            "[[run]]\nwell = \"x\"\nunit.speed = \"6 spm\"\nsweep.unit.speed = [\"1 spm\"]\n",
+        )
+        .unwrap_err();
         assert!(e.message.contains("swept and also set"), "{e}");
         assert!(parse("").is_err());
     }
 
     #[test]
     fn csv_manifest_reads_cells_as_toml_or_text() {
-        let text = "# field refresh\nwell,id,cycles,transverse.model,unit.stroke,rods[2].diameter\n\
+        let text =
+            "# field refresh\nwell,id,cycles,transverse.model,unit.stroke,rods[2].diameter\n\
                     a,,1,3,5 m,\n\nb,bee,2,,\"\"\"6 m\"\"\",19 mm\n";
         let m = Manifest::parse_csv(text, Path::new("m.csv"), Path::new("d")).unwrap();
         assert_eq!(m.runs.len(), 2);
@@ -1005,7 +1010,12 @@ unit.speed = ["6 spm", "8 spm"]
         assert_eq!(eff[1].0.to_string(), "rods[2].diameter");
         assert_eq!(
             m.varying,
-            vec!["cycles", "transverse.model", "unit.stroke", "rods[2].diameter"]
+            vec![
+                "cycles",
+                "transverse.model",
+                "unit.stroke",
+                "rods[2].diameter"
+            ]
         );
         let e = Manifest::parse_csv("id,cycles\nx,1\n", Path::new("m.csv"), Path::new("d"))
             .unwrap_err();

@@ -28,9 +28,16 @@ fn input(path: &Path, message: impl Into<String>) -> BatchError {
 }
 
 /// Merge the batch outputs in `dirs` into `out` (batch.csv and batch.json).
-pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeOutcome, BatchError> {
+pub fn merge(
+    dirs: &[PathBuf],
+    out: &Path,
+    allow_partial: bool,
+) -> Result<MergeOutcome, BatchError> {
     if dirs.is_empty() {
-        return Err(input(out, "nothing to merge: name the shards' output folders"));
+        return Err(input(
+            out,
+            "nothing to merge: name the shards' output folders",
+        ));
     }
     let mut first: Option<(BatchMeta, PathBuf)> = None;
     let mut header: Option<csv::StringRecord> = None;
@@ -40,8 +47,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeO
     for dir in dirs {
         let json_path = dir.join("batch.json");
         let csv_path = dir.join("batch.csv");
-        let text = fs::read(&json_path)
-            .map_err(|e| input(&json_path, format!("cannot read: {e} (is this a batch output folder?)")))?;
+        let text = fs::read(&json_path).map_err(|e| {
+            input(
+                &json_path,
+                format!("cannot read: {e} (is this a batch output folder?)"),
+            )
+        })?;
         let meta: BatchMeta = serde_json::from_slice(&text)
             .map_err(|e| input(&json_path, format!("not a batch description: {e}")))?;
         if meta.format != FORMAT {
@@ -82,7 +93,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeO
             .headers()
             .map_err(|e| input(&csv_path, e.to_string()))?
             .clone();
-        if h.iter().collect::<Vec<_>>() != meta.columns.iter().map(String::as_str).collect::<Vec<_>>() {
+        if h.iter().collect::<Vec<_>>()
+            != meta.columns.iter().map(String::as_str).collect::<Vec<_>>()
+        {
             return Err(input(&csv_path, "columns differ from its batch.json"));
         }
         match &header {

@@ -4,9 +4,9 @@
 //! Rules:
 //! - Missing tables on the way are created (`transverse.model = 3` works on a well.toml without
 //!   a `[transverse]` section: the well parser then fills the other transverse defaults).
-//! - An array of tables (`[[rods]]`) is addressed by a 1-based index, top taper first, the way
-//!   the well parser names fields in its messages (`rods[1].diameter`), either in brackets
-//!   (`rods[2].length`) or as a dotted segment (`rods.2.length`, the TOML manifest spelling).
+//! - An array of tables (`[[rods]]`) is addressed by a 0-based index, top taper first, the way
+//!   the well parser names fields in its messages (`rods[0].diameter`), either in brackets
+//!   (`rods[1].length`) or as a dotted segment (`rods.1.length`, the TOML manifest spelling).
 //!   An index past the end is an error: an override changes tapers, it does not invent them.
 //! - Replacing a whole value (`rods = [...]`) is allowed; the value's type is the well parser's
 //!   business.
@@ -17,7 +17,7 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub enum Segment {
     Key(String),
-    /// 1-based element of an array.
+    /// 0-based element of an array.
     Index(usize),
 }
 
@@ -33,10 +33,20 @@ pub enum OverrideError {
     #[error("`{key}`: bad key segment `{segment}`")]
     BadSegment { key: String, segment: String },
     #[error("`{key}`: `{at}` is a {found}, not a table")]
-    NotATable { key: String, at: String, found: String },
+    NotATable {
+        key: String,
+        at: String,
+        found: String,
+    },
     #[error("`{key}`: `{at}` is a {found}, not an array of tables to index")]
-    NotAnArray { key: String, at: String, found: String },
-    #[error("`{key}`: index {index} is out of range, `{at}` has {len} entries (indices start at 1)")]
+    NotAnArray {
+        key: String,
+        at: String,
+        found: String,
+    },
+    #[error(
+        "`{key}`: index {index} is out of range, `{at}` has {len} entries (indices start at 0)"
+    )]
     IndexOutOfRange {
         key: String,
         at: String,
@@ -107,7 +117,7 @@ impl KeyPath {
 }
 
 impl fmt::Display for KeyPath {
-    /// Canonical spelling: `rods[2].diameter`.
+    /// Canonical spelling, the well parser's: `rods[1].diameter`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for (i, s) in self.0.iter().enumerate() {
             match s {
@@ -173,7 +183,7 @@ fn apply_value(
         }
         (Segment::Index(i), toml::Value::Array(a)) => {
             let len = a.len();
-            match i.checked_sub(1).and_then(|j| a.get_mut(j)) {
+            match a.get_mut(*i) {
                 Some(slot) => {
                     *slot = value;
                     Ok(())
@@ -226,14 +236,12 @@ fn step<'a>(
         }
         (Segment::Index(i), toml::Value::Array(a)) => {
             let len = a.len();
-            i.checked_sub(1)
-                .and_then(|j| a.get_mut(j))
-                .ok_or_else(|| OverrideError::IndexOutOfRange {
-                    key: key.into(),
-                    at: walked.to_string(),
-                    index: *i,
-                    len,
-                })
+            a.get_mut(*i).ok_or_else(|| OverrideError::IndexOutOfRange {
+                key: key.into(),
+                at: walked.to_string(),
+                index: *i,
+                len,
+            })
         }
         (Segment::Key(_), other) => Err(OverrideError::NotATable {
             key: key.into(),
@@ -272,25 +280,53 @@ mod tests {
     #[test]
     fn sets_existing_and_creates_missing_tables() {
         let mut t = table("[unit]\nstroke = \"6 m\"\nspeed = \"6 spm\"\n");
-        apply(&mut t, &KeyPath::parse("unit.stroke").unwrap(), "5 m".into()).unwrap();
-        apply(&mut t, &KeyPath::parse("transverse.model").unwrap(), 3.into()).unwrap();
+        apply(
+            &mut t,
+            &KeyPath::parse("unit.stroke").unwrap(),
+            "5 m".into(),
+        )
+        .unwrap();
+        apply(
+            &mut t,
+            &KeyPath::parse("transverse.model").unwrap(),
+            3.into(),
+        )
+        .unwrap();
         assert_eq!(t["unit"]["stroke"].as_str(), Some("5 m"));
         assert_eq!(t["unit"]["speed"].as_str(), Some("6 spm"), "siblings kept");
         assert_eq!(t["transverse"]["model"].as_integer(), Some(3));
     }
 
     #[test]
-    fn indexes_array_of_tables_one_based() {
+    fn indexes_array_of_tables_from_zero() {
         let mut t = table("[[rods]]\ndiameter = \"25 mm\"\n[[rods]]\ndiameter = \"22 mm\"\n");
-        apply(&mut t, &KeyPath::parse("rods[2].diameter").unwrap(), "19 mm".into()).unwrap();
+        apply(
+            &mut t,
+            &KeyPath::parse("rods[1].diameter").unwrap(),
+            "19 mm".into(),
+        )
+        .unwrap();
         let rods = t["rods"].as_array().unwrap();
         assert_eq!(rods[0]["diameter"].as_str(), Some("25 mm"));
         assert_eq!(rods[1]["diameter"].as_str(), Some("19 mm"));
-        let e = apply(&mut t, &KeyPath::parse("rods[3].diameter").unwrap(), "1 mm".into());
-        assert!(matches!(e, Err(OverrideError::IndexOutOfRange { index: 3, len: 2, .. })));
-        let e = apply(&mut t, &KeyPath::parse("rods[0].diameter").unwrap(), "1 mm".into());
-        assert!(matches!(e, Err(OverrideError::IndexOutOfRange { index: 0, .. })));
-        assert_eq!(t["rods"].as_array().unwrap().len(), 2, "table intact after an error");
+        let e = apply(
+            &mut t,
+            &KeyPath::parse("rods[2].diameter").unwrap(),
+            "1 mm".into(),
+        );
+        assert!(matches!(
+            e,
+            Err(OverrideError::IndexOutOfRange {
+                index: 2,
+                len: 2,
+                ..
+            })
+        ));
+        assert_eq!(
+            t["rods"].as_array().unwrap().len(),
+            2,
+            "table intact after an error"
+        );
     }
 
     #[test]

@@ -132,13 +132,7 @@ impl Observer for StderrProgress {
             (Some(t), c) if c > 0 => Some(t.elapsed().as_secs_f64() / c as f64 * left as f64),
             _ => None,
         };
-        let line = progress_line(
-            record,
-            s.done,
-            s.to_run,
-            (s.ok, s.failed, s.skipped),
-            eta,
-        );
+        let line = progress_line(record, s.done, s.to_run, (s.ok, s.failed, s.skipped), eta);
         let mut err = std::io::stderr().lock();
         if self.tty {
             // Rewrite the line in place; keep failures on screen.
@@ -219,7 +213,7 @@ pub fn summary_table(records: &[RunRecord], wall_time_s: f64) -> String {
             r.id.clone(),
             r.status.as_str().into(),
             num(m.map(|m| m.tubing_life_years), 2),
-            num(m.map(|m| m.critical_md_m), 1),
+            num(m.and_then(|m| m.critical_md_m), 1),
             num(m.map(|m| m.peak_polished_rod_load_n / 1000.0), 2),
             num(m.map(|m| m.max_side_load_n), 1),
             format!("{:.2}", r.wall_time_s),

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use rodwear_well::InputError;
 
-use crate::manifest::RunSpec;
+use crate::manifest::{Manifest, RunSpec};
 
 /// The figures of one finished run that go into batch.csv. SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,8 +14,8 @@ pub struct RunMetrics {
     /// Years until the tubing wall loss reaches the allowed fraction at the critical depth;
     /// `f64::INFINITY` when nothing wears.
     pub tubing_life_years: f64,
-    /// MD of the shortest tubing life, m.
-    pub critical_md_m: f64,
+    /// MD of the shortest tubing life, m; None when nothing wears.
+    pub critical_md_m: Option<f64>,
     /// Peak polished-rod load, N.
     pub peak_polished_rod_load_n: f64,
     /// Largest side load on one contact body (coupling, guide or rod span), N.
@@ -24,18 +24,25 @@ pub struct RunMetrics {
 
 impl RunMetrics {
     /// The metrics as (column, value); the column names of batch.csv.
-    pub fn columns(&self) -> [(&'static str, f64); 4] {
+    pub fn columns(&self) -> [(&'static str, Option<f64>); 4] {
         [
-            ("tubing_life_years", self.tubing_life_years),
+            ("tubing_life_years", Some(self.tubing_life_years)),
             ("critical_md_m", self.critical_md_m),
-            ("peak_polished_rod_load_n", self.peak_polished_rod_load_n),
-            ("max_side_load_n", self.max_side_load_n),
+            (
+                "peak_polished_rod_load_n",
+                Some(self.peak_polished_rod_load_n),
+            ),
+            ("max_side_load_n", Some(self.max_side_load_n)),
         ]
     }
 
     /// `Err(column)` for the first NaN: a run never reports NaN, it fails instead.
     pub fn check_finite_or_infinite(&self) -> Result<(), &'static str> {
-        match self.columns().into_iter().find(|(_, v)| v.is_nan()) {
+        match self
+            .columns()
+            .into_iter()
+            .find(|(_, v)| v.is_some_and(f64::is_nan))
+        {
             Some((c, _)) => Err(c),
             None => Ok(()),
         }
@@ -76,6 +83,13 @@ pub struct Prepared<P> {
 /// whatever thread runs it and whatever runs beside it.
 pub trait Runner: Sync {
     type Payload: Send;
+
+    /// Manifest-level checks before any run starts (e.g. override keys that no well can
+    /// have). An error stops the batch as a bad manifest (exit 2).
+    fn check(&self, manifest: &Manifest) -> Result<(), InputError> {
+        let _ = manifest;
+        Ok(())
+    }
 
     /// Resolve the run's inputs (load the well with the overrides). Cheap compared with
     /// [`Runner::execute`]: it is called for every run, reused ones included.

@@ -76,7 +76,9 @@ pub fn header(manifest: &Manifest) -> Vec<String> {
 /// Columns whose values depend on timing, not on the inputs.
 pub const TIMING_COLUMNS: [&str; 1] = ["wall_time_s"];
 
-/// Format a number for the tables: shortest round-trip, `inf` for an infinite life.
+/// Format a number for the tables: shortest round-trip, `inf` for an infinite life (no
+/// wear); an empty cell where there is no value (the critical depth of a well that does not
+/// wear).
 pub fn fmt_num(v: f64) -> String {
     if v.is_infinite() {
         if v > 0.0 { "inf" } else { "-inf" }.to_string()
@@ -109,8 +111,12 @@ pub fn batch_csv(manifest: &Manifest, records: &[RunRecord]) -> Result<Vec<u8>, 
             row.push(manifest.input_value(spec, c));
         }
         match &r.metrics {
-            Some(m) => row.extend(m.columns().iter().map(|(_, v)| fmt_num(*v))),
-            None => row.extend(std::iter::repeat(String::new()).take(4)),
+            Some(m) => row.extend(
+                m.columns()
+                    .iter()
+                    .map(|(_, v)| v.map(fmt_num).unwrap_or_default()),
+            ),
+            None => row.extend((0..4).map(|_| String::new())),
         }
         row.push(r.status.as_str().into());
         row.push(r.error.clone().unwrap_or_default());

@@ -1,5 +1,6 @@
 //! The batch framework with a fake runner: determinism across job counts, shards, broken runs,
 //! resume after SIGKILL, staleness of results, merge checks.
+#![allow(clippy::unwrap_used)]
 
 mod common;
 
@@ -63,8 +64,17 @@ fn results_are_the_fake_physics_in_manifest_order() {
     assert_eq!(
         rows[0],
         [
-            "run", "run_id", "well", "unit.stroke", "unit.speed", "tubing_life_years",
-            "critical_md_m", "peak_polished_rod_load_n", "max_side_load_n", "status", "error"
+            "run",
+            "run_id",
+            "well",
+            "unit.stroke",
+            "unit.speed",
+            "tubing_life_years",
+            "critical_md_m",
+            "peak_polished_rod_load_n",
+            "max_side_load_n",
+            "status",
+            "error"
         ]
     );
     let row = &rows[8];
@@ -75,13 +85,19 @@ fn results_are_the_fake_physics_in_manifest_order() {
     assert_eq!(life.to_bits(), (100.0f64 / 40.0).to_bits());
     assert_eq!(row[9], "ok");
     assert_eq!(rows[13][1], "b-slow");
-    assert_eq!(&rows[13][3..5], ["", "4"], "no stroke override: the well's own value");
+    assert_eq!(
+        &rows[13][3..5],
+        ["", "4"],
+        "no stroke override: the well's own value"
+    );
     // One folder per run, with the marker and the runner's files.
     let folder = out.join("runs").join("b-slow");
     for f in ["run.json", "inputs.txt", "result.txt", "plots/card.svg"] {
         assert!(folder.join(f).is_file(), "{f}");
     }
-    assert!(fs::read_to_string(folder.join("inputs.txt")).unwrap().contains("speed = 4"));
+    assert!(fs::read_to_string(folder.join("inputs.txt"))
+        .unwrap()
+        .contains("speed = 4"));
     assert!(!out.join(".lock").exists() && !out.join(".staging").exists());
 }
 
@@ -108,13 +124,26 @@ fn union_of_three_shards_equals_the_unsharded_run() {
     let t = tempfile::tempdir().unwrap();
     let m = Manifest::load(&field(t.path())).unwrap();
     let whole = t.path().join("whole");
-    run_batch(&m, &FakeRunner::new(0), &whole, &opts(2, Shard::ALL), &Quiet).unwrap();
+    run_batch(
+        &m,
+        &FakeRunner::new(0),
+        &whole,
+        &opts(2, Shard::ALL),
+        &Quiet,
+    )
+    .unwrap();
     let mut dirs = Vec::new();
     let mut seen = 0;
     for k in 1..=3 {
         let d = t.path().join(format!("shard-{k}"));
-        let o = run_batch(&m, &FakeRunner::new(0), &d, &opts(1, Shard { part: k, count: 3 }), &Quiet)
-            .unwrap();
+        let o = run_batch(
+            &m,
+            &FakeRunner::new(0),
+            &d,
+            &opts(1, Shard { part: k, count: 3 }),
+            &Quiet,
+        )
+        .unwrap();
         // Round robin: run i in shard (i mod 3) + 1.
         assert!(o.records.iter().all(|r| r.index % 3 == k - 1));
         seen += o.records.len();
@@ -130,8 +159,16 @@ fn union_of_three_shards_equals_the_unsharded_run() {
     );
 
     // A shard given twice: duplicates refused. A shard missing: refused unless partial.
-    let e = merge(&[dirs[0].clone(), dirs[1].clone(), dirs[0].clone()], &merged, false).unwrap_err();
-    assert!(matches!(&e, BatchError::Input(i) if i.message.contains("also in")), "{e}");
+    let e = merge(
+        &[dirs[0].clone(), dirs[1].clone(), dirs[0].clone()],
+        &merged,
+        false,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, BatchError::Input(i) if i.message.contains("also in")),
+        "{e}"
+    );
     let e = merge(&dirs[..2], &merged, false).unwrap_err();
     assert!(e.to_string().contains("4 of 13 runs"), "{e}");
     let p = merge(&dirs[..2], &t.path().join("partial"), true).unwrap();
@@ -144,7 +181,14 @@ fn union_of_three_shards_equals_the_unsharded_run() {
     )
     .unwrap();
     let od = t.path().join("other");
-    run_batch(&other, &FakeRunner::new(0), &od, &opts(1, Shard::ALL), &Quiet).unwrap();
+    run_batch(
+        &other,
+        &FakeRunner::new(0),
+        &od,
+        &opts(1, Shard::ALL),
+        &Quiet,
+    )
+    .unwrap();
     let e = merge(&[dirs[0].clone(), od], &merged, false).unwrap_err();
     assert!(e.to_string().contains("different manifest"), "{e}");
 }
@@ -191,11 +235,23 @@ unit.speed = 7.0
     use RunStatus::{Failed as F, Ok as K};
     assert_eq!(st, [K, F, F, F, F, F, K]);
     let err = |i: usize| o.records[i].error.clone().unwrap();
-    assert!(err(1).contains("missing-well") && err(1).contains("cannot read"), "{}", err(1));
+    assert!(
+        err(1).contains("missing-well") && err(1).contains("cannot read"),
+        "{}",
+        err(1)
+    );
     assert!(err(2).contains("bad/well.toml"), "{}", err(2));
     assert!(err(3).contains("diverged at node 17"), "{}", err(3));
-    assert!(err(4).contains("panic") && err(4).contains("fake runner"), "{}", err(4));
-    assert!(err(5).contains("m.toml:18") && err(5).contains("unit.stroke"), "{}", err(5));
+    assert!(
+        err(4).contains("panic") && err(4).contains("fake runner"),
+        "{}",
+        err(4)
+    );
+    assert!(
+        err(5).contains("m.toml:18") && err(5).contains("unit.stroke"),
+        "{}",
+        err(5)
+    );
     assert_eq!(o.records[6].metrics, Some(expected(5.0, 7.0, 1000.0)));
     // Only ok runs have folders; the table names the failures.
     let folders: Vec<String> = fs::read_dir(out.join("runs"))
@@ -204,7 +260,10 @@ unit.speed = 7.0
         .collect();
     assert_eq!(folders.len(), 2, "{folders:?}");
     let rows = csv_without_timing(&out.join("batch.csv"), false);
-    assert_eq!(rows[4][rows[0].iter().position(|c| c == "status").unwrap()], "failed");
+    assert_eq!(
+        rows[4][rows[0].iter().position(|c| c == "status").unwrap()],
+        "failed"
+    );
     assert!(rows[4].last().unwrap().contains("diverged"));
 }
 
@@ -222,7 +281,11 @@ fn rerun_reuses_unchanged_runs_and_recomputes_changed_or_damaged_ones() {
     let o = run_batch(&m, &again, &out, &opts(2, Shard::ALL), &Quiet).unwrap();
     assert_eq!(again.executed(), 0);
     assert_eq!(o.count(RunStatus::Skipped), 13);
-    assert_eq!(o.records[7].metrics, Some(expected(5.0, 8.0, 1500.0)), "read back exactly");
+    assert_eq!(
+        o.records[7].metrics,
+        Some(expected(5.0, 8.0, 1500.0)),
+        "read back exactly"
+    );
 
     // Change one well: its 4 sweep runs and b-slow recompute (inputs differ).
     write_well(t.path(), "w-b", 5.0, 7.0, 1600.0);
@@ -241,7 +304,10 @@ fn rerun_reuses_unchanged_runs_and_recomputes_changed_or_damaged_ones() {
         &m,
         &forced,
         &out,
-        &BatchOptions { force: true, ..opts(2, Shard::ALL) },
+        &BatchOptions {
+            force: true,
+            ..opts(2, Shard::ALL)
+        },
         &Quiet,
     )
     .unwrap();
@@ -272,7 +338,14 @@ fn child_slow_batch() {
     };
     let (manifest, out) = spec.split_once('|').unwrap();
     let m = Manifest::load(Path::new(manifest)).unwrap();
-    run_batch(&m, &FakeRunner::new(150), Path::new(out), &opts(2, Shard::ALL), &Quiet).unwrap();
+    run_batch(
+        &m,
+        &FakeRunner::new(150),
+        Path::new(out),
+        &opts(2, Shard::ALL),
+        &Quiet,
+    )
+    .unwrap();
 }
 
 /// Every run folder present is complete and consistent with its marker.
@@ -283,7 +356,9 @@ fn assert_no_partial_folders(out: &Path) -> usize {
         let marker: serde_json::Value =
             serde_json::from_slice(&fs::read(dir.join("run.json")).unwrap()).unwrap();
         for f in marker["files"].as_array().unwrap() {
-            let len = fs::metadata(dir.join(f["path"].as_str().unwrap())).unwrap().len();
+            let len = fs::metadata(dir.join(f["path"].as_str().unwrap()))
+                .unwrap()
+                .len();
             assert_eq!(len, f["bytes"].as_u64().unwrap());
         }
         let id = dir.file_name().unwrap().to_string_lossy().into_owned();
@@ -301,7 +376,13 @@ fn sigkill_part_way_then_rerun_completes_without_corruption_or_duplicates() {
     let m = Manifest::load(&mpath).unwrap();
     let out = t.path().join("out");
     let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "child_slow_batch", "--nocapture", "--test-threads", "1"])
+        .args([
+            "--exact",
+            "child_slow_batch",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
         .env(
             "RODWEAR_BATCH_TEST_CHILD",
             format!("{}|{}", mpath.display(), out.display()),
@@ -322,7 +403,10 @@ fn sigkill_part_way_then_rerun_completes_without_corruption_or_duplicates() {
     child.wait().unwrap();
     assert!(!out.join("batch.csv").exists(), "killed before the table");
     let before = assert_no_partial_folders(&out);
-    assert!((4..13).contains(&before), "killed part way: {before} of 13 done");
+    assert!(
+        (4..13).contains(&before),
+        "killed part way: {before} of 13 done"
+    );
 
     let resume = FakeRunner::new(0);
     let o = run_batch(&m, &resume, &out, &opts(2, Shard::ALL), &Quiet).unwrap();
@@ -332,7 +416,14 @@ fn sigkill_part_way_then_rerun_completes_without_corruption_or_duplicates() {
     assert!(!out.join(".staging").exists());
 
     let clean = t.path().join("clean");
-    run_batch(&m, &FakeRunner::new(0), &clean, &opts(1, Shard::ALL), &Quiet).unwrap();
+    run_batch(
+        &m,
+        &FakeRunner::new(0),
+        &clean,
+        &opts(1, Shard::ALL),
+        &Quiet,
+    )
+    .unwrap();
     let resumed = csv_without_timing(&out.join("batch.csv"), true);
     assert_eq!(resumed, csv_without_timing(&clean.join("batch.csv"), false));
     assert_eq!(resumed.len(), 14, "header + 13 runs, none twice");

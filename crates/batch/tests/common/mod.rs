@@ -1,7 +1,7 @@
 //! A fast fake runner for the framework tests: a "well" is a small TOML file, overrides are
 //! applied with the real override code, and the metrics are closed-form functions of its
 //! values, so every expected number is known without running any physics.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -41,7 +41,7 @@ fn well_file(p: &Path) -> PathBuf {
 pub fn expected(s: f64, n: f64, d: f64) -> RunMetrics {
     RunMetrics {
         tubing_life_years: 100.0 / (s * n),
-        critical_md_m: d / 2.0,
+        critical_md_m: Some(d / 2.0),
         peak_polished_rod_load_n: 1000.0 * d + 10.0 * s * n * n,
         max_side_load_n: s * n,
     }
@@ -73,7 +73,9 @@ impl Runner for FakeRunner {
         std::thread::sleep(self.delay);
         let num = |sec: &str, key: &str| -> Result<f64, RunError> {
             let v = t.get(sec).and_then(|s| s.get(key)).ok_or_else(|| {
-                RunError::Input(InputError::new(&spec.well, "missing").field(format!("{sec}.{key}")))
+                RunError::Input(
+                    InputError::new(&spec.well, "missing").field(format!("{sec}.{key}")),
+                )
             })?;
             v.as_float()
                 .or_else(|| v.as_integer().map(|i| i as f64))
@@ -97,11 +99,15 @@ impl Runner for FakeRunner {
         let m = expected(s, n, d);
         std::fs::write(
             dir.join("result.txt"),
-            format!("{} {} {}\n", spec.id, m.tubing_life_years, m.peak_polished_rod_load_n),
+            format!(
+                "{} {} {}\n",
+                spec.id, m.tubing_life_years, m.peak_polished_rod_load_n
+            ),
         )
         .map_err(|e| RunError::Output(e.to_string()))?;
         std::fs::create_dir_all(dir.join("plots")).map_err(|e| RunError::Output(e.to_string()))?;
-        std::fs::write(dir.join("plots/card.svg"), "<svg/>").map_err(|e| RunError::Output(e.to_string()))?;
+        std::fs::write(dir.join("plots/card.svg"), "<svg/>")
+            .map_err(|e| RunError::Output(e.to_string()))?;
         Ok(m)
     }
 }
@@ -124,7 +130,11 @@ pub fn csv_without_timing(path: &Path, skipped_as_ok: bool) -> Vec<Vec<String>> 
     let h = r.headers().unwrap().clone();
     let wall = h.iter().position(|c| c == "wall_time_s").unwrap();
     let status = h.iter().position(|c| c == "status").unwrap();
-    let mut rows = vec![h.iter().filter(|c| *c != "wall_time_s").map(String::from).collect()];
+    let mut rows = vec![h
+        .iter()
+        .filter(|c| *c != "wall_time_s")
+        .map(String::from)
+        .collect()];
     for rec in r.records() {
         let rec = rec.unwrap();
         rows.push(

@@ -1,19 +1,117 @@
-//! `rodwear batch` (to be written).
+//! `rodwear batch`: many runs over many wells (see crates/batch and batches/README.md).
+//!
+//! ```text
+//! rodwear batch MANIFEST [--jobs N] [--shard K/N] [--force] --out DIR
+//! rodwear batch merge OUT_DIR... --out DIR [--partial]
+//! ```
+//!
+//! Exit status: 0 when every run is ok (or reused), 2 for a bad manifest or bad usage
+//! (nothing is run), 1 when some runs failed (the others are finished and batch.csv names the
+//! failures) or the output folder cannot be written.
 
 use std::path::PathBuf;
+
+use rodwear_batch::{
+    merge, run_batch, summary_table, BatchError, BatchOptions, Manifest, RunStatus, Shard,
+    SimRunner, StderrProgress,
+};
 
 use crate::error::CliError;
 
 #[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct Args {
-    /// Well folder or its well.toml.
-    pub well: PathBuf,
-    /// Output folder.
+    #[command(subcommand)]
+    pub action: Option<Action>,
+    /// Manifest (.toml with runs and sweeps, or .csv with one run per row).
+    #[arg(required = true)]
+    pub manifest: Option<PathBuf>,
+    /// Runs at once (worker threads). Default: the number of CPUs.
+    #[arg(long, short = 'j')]
+    pub jobs: Option<usize>,
+    /// Run only part K of N of the manifest (runs K, K+N, K+2N, ...; K from 1), for job
+    /// arrays: `--shard $SLURM_ARRAY_TASK_ID/N`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Recompute runs whose inputs are unchanged and outputs complete (default: reuse them).
+    #[arg(long)]
+    pub force: bool,
+    /// Output folder: batch.csv, batch.json and runs/<run id>/.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
 
+#[derive(clap::Subcommand)]
+pub enum Action {
+    /// Join the batch.csv files of a manifest's shards into one, ordered by run.
+    Merge(MergeArgs),
+}
+
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// The shards' output folders.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output folder for the merged batch.csv and batch.json.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Merge even if some runs are in none of the folders.
+    #[arg(long)]
+    pub partial: bool,
+}
+
+fn cli_error(e: BatchError) -> CliError {
+    match e {
+        BatchError::Input(i) => CliError::Input(i),
+        other => CliError::Failed(other.to_string()),
+    }
+}
+
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let _ = (&args.well, &args.out);
-    Err(CliError::Failed("`rodwear batch` is not implemented yet".into()))
+    if let Some(Action::Merge(m)) = &args.action {
+        let outcome = merge(&m.dirs, &m.out, m.partial).map_err(cli_error)?;
+        eprintln!(
+            "merged {} of {} runs from {} folders into {}",
+            outcome.runs,
+            outcome.total_runs,
+            m.dirs.len(),
+            m.out.join("batch.csv").display()
+        );
+        if !outcome.missing.is_empty() {
+            eprintln!("missing runs: {:?}", outcome.missing);
+        }
+        return Ok(());
+    }
+    let Some(manifest_path) = &args.manifest else {
+        return Err(CliError::Usage("name a manifest, or `merge`".into()));
+    };
+    let jobs = match args.jobs {
+        Some(0) => return Err(CliError::Usage("--jobs must be at least 1".into())),
+        Some(n) => n,
+        None => BatchOptions::default().jobs,
+    };
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(CliError::Usage)?,
+        None => Shard::ALL,
+    };
+    let manifest = Manifest::load(manifest_path)?;
+    let options = BatchOptions {
+        jobs,
+        shard,
+        force: args.force,
+    };
+    let progress = StderrProgress::new();
+    let outcome = run_batch(&manifest, &SimRunner::new(), &args.out, &options, &progress)
+        .map_err(cli_error)?;
+    eprint!("{}", summary_table(&outcome.records, outcome.wall_time_s));
+    eprintln!("wrote {}", args.out.join("batch.csv").display());
+    let failed = outcome.count(RunStatus::Failed);
+    if failed > 0 {
+        return Err(CliError::Failed(format!(
+            "{failed} of {} runs failed (the others finished; see {})",
+            outcome.records.len(),
+            args.out.join("batch.csv").display()
+        )));
+    }
+    Ok(())
 }

@@ -1,0 +1,379 @@
+//! The real run: the well loaded with the manifest's overrides, then `rodwear_sim::run`.
+//!
+//! Overrides are applied to the parsed well.toml table, which is written back to TOML text
+//! and given to the well parser ([`rodwear_well::parse_well`]), so units, defaults and
+//! validation are exactly those of `rodwear simulate`. A well without overrides is parsed
+//! from its own text. Because the re-written text has other line numbers than the file, an
+//! error is attributed to where the user can fix it: an error in an overridden key names the
+//! manifest line of the override; any other error is reported from the well's own file.
+//!
+//! The run's fingerprint text ([`crate::Prepared::inputs`]) is the well.toml text that was
+//! parsed plus every file the parser read for it (survey, measured motion), plus the run
+//! options: change any of them and the run is recomputed on the next invocation.
+//!
+//! Files of a run folder (all deterministic, no timings, so they are byte-identical whatever
+//! `--jobs`): `summary.json`, `nodes.csv` (per-node statistics of the recorded cycle),
+//! `side_loads.csv` (per coupling and rod body), `wear.csv` (per tubing MD bin).
+
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use rodwear_sim::{RunResult, SimOptions};
+use rodwear_well::{ContactBody, InputError, Well};
+use serde::Serialize;
+
+use crate::manifest::{Cycles, Manifest, RunSpec};
+use crate::overrides::apply;
+use crate::runner::{Prepared, RunError, RunMetrics, Runner};
+use crate::table::fmt_num;
+
+/// Runs `rodwear_sim::run` with default options (no snapshots or monitors), the manifest's
+/// cycles. `Cycles::Periodic` keeps the simulation's default number of transverse cycles
+/// (the longitudinal model is always iterated to its periodic state first).
+#[derive(Debug, Clone, Default)]
+pub struct SimRunner {
+    /// Options for every run; `cycles` is replaced by the manifest's.
+    pub options: SimOptions,
+}
+
+impl SimRunner {
+    pub fn new() -> Self {
+        SimRunner::default()
+    }
+
+    fn options_for(&self, spec: &RunSpec) -> SimOptions {
+        let mut o = self.options.clone();
+        if let Cycles::Count(n) = spec.cycles {
+            o.cycles = n;
+        }
+        o
+    }
+}
+
+fn well_toml(path: &Path) -> PathBuf {
+    if path.is_dir() {
+        path.join("well.toml")
+    } else {
+        path.to_path_buf()
+    }
+}
+
+/// Parse well.toml text as the well parser does, collecting every file it reads.
+fn parse(
+    text: &str,
+    toml_path: &Path,
+    files: &mut Vec<(String, String)>,
+) -> Result<Well, InputError> {
+    let dir = toml_path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    let default_name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "well".to_string());
+    rodwear_well::parse_well(text, toml_path, &default_name, |rel| {
+        let p = dir.join(rel);
+        let t = fs::read_to_string(&p);
+        if let Ok(t) = &t {
+            files.push((rel.to_string(), t.clone()));
+        }
+        (p, t)
+    })
+}
+
+/// Does the well parser's field `field` lie in the overridden key `key`?
+fn within(field: &str, key: &str) -> bool {
+    field == key
+        || field
+            .strip_prefix(key)
+            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+}
+
+impl Runner for SimRunner {
+    type Payload = Well;
+
+    /// Manifest-level check run before any run starts: a key that well.toml does not have
+    /// (a typo such as `transverse.modle`) would fail every run the same way, so it is a
+    /// manifest error (exit 2) naming the manifest line. Each distinct key is tried on the
+    /// first run that sets it.
+    fn check(&self, manifest: &Manifest) -> Result<(), InputError> {
+        let mut seen = BTreeSet::new();
+        for spec in &manifest.runs {
+            let new_key = spec
+                .overrides
+                .iter()
+                .filter(|o| seen.insert(o.key.to_string()))
+                .count()
+                > 0;
+            if !new_key {
+                continue;
+            }
+            if let Err(RunError::Input(e)) = self.prepare(spec) {
+                if e.file == spec.manifest && e.message.starts_with("unknown key") {
+                    return Err(e);
+                }
+            }
+        }
+        Ok(())
+    }
+    fn prepare(&self, spec: &RunSpec) -> Result<Prepared<Well>, RunError> {
+        let toml_path = well_toml(&spec.well);
+        let original = match fs::read_to_string(&toml_path) {
+            Ok(t) => t,
+            // The well parser's own message (file not found, a well is a folder ...).
+            Err(_) => {
+                return Err(RunError::Input(match rodwear_well::load_well(&toml_path) {
+                    Err(e) => e,
+                    Ok(_) => InputError::new(&toml_path, "cannot read"),
+                }))
+            }
+        };
+        let mut files = Vec::new();
+        let effective = spec.effective_overrides();
+        let (text, well) = if effective.is_empty() {
+            let well = parse(&original, &toml_path, &mut files).map_err(RunError::Input)?;
+            (original, well)
+        } else {
+            let mut table: toml::Table = match original.parse() {
+                Ok(t) => t,
+                Err(_) => {
+                    // Bad TOML in the well itself: let the parser say where.
+                    let e = parse(&original, &toml_path, &mut Vec::new())
+                        .err()
+                        .unwrap_or_else(|| InputError::new(&toml_path, "not valid TOML"));
+                    return Err(RunError::Input(e));
+                }
+            };
+            for o in &spec.overrides {
+                apply(&mut table, &o.key, o.value.clone()).map_err(|e| {
+                    RunError::Input(
+                        InputError::new(&spec.manifest, e.to_string())
+                            .at_line(o.line)
+                            .field(o.key.to_string()),
+                    )
+                })?;
+            }
+            let text = toml::to_string(&table)
+                .map_err(|e| RunError::Output(format!("cannot write the resolved well: {e}")))?;
+            match parse(&text, &toml_path, &mut files) {
+                Ok(well) => (text, well),
+                Err(e) => return Err(RunError::Input(attribute(e, spec, &toml_path, &original))),
+            }
+        };
+        let mut inputs = format!(
+            "rodwear-batch resolved inputs\nwell: {}\ncycles: {}\noptions: {:?}\n\
+             --- well.toml (overrides applied) ---\n{}\n",
+            spec.well_label,
+            spec.cycles,
+            self.options_for(spec),
+            text
+        );
+        for (name, contents) in &files {
+            inputs.push_str(&format!("--- {name} ---\n{contents}\n"));
+        }
+        Ok(Prepared {
+            inputs,
+            payload: well,
+        })
+    }
+
+    fn execute(&self, spec: &RunSpec, well: Well, dir: &Path) -> Result<RunMetrics, RunError> {
+        let opts = self.options_for(spec);
+        let result = rodwear_sim::run(&well, &opts, &mut |_| {})
+            .map_err(|e| RunError::Simulation(e.to_string()))?;
+        let metrics = metrics_of(&result)?;
+        write_outputs(spec, &well, &result, &metrics, dir)
+            .map_err(|e| RunError::Output(e.to_string()))?;
+        Ok(metrics)
+    }
+}
+
+/// Point an error of the overridden well at what the user can fix.
+fn attribute(e: InputError, spec: &RunSpec, toml_path: &Path, original: &str) -> InputError {
+    if e.file != toml_path {
+        return e; // survey or another file: its own lines are right
+    }
+    if let Some(field) = &e.field {
+        if let Some((key, _)) = spec
+            .effective_overrides()
+            .into_iter()
+            .rev()
+            .find(|(k, _)| within(field, &k.to_string()))
+        {
+            let key = key.to_string();
+            let mut err = InputError::new(
+                &spec.manifest,
+                format!("{} (overriding {})", e.message, toml_path.display()),
+            )
+            .field(field.clone());
+            if let Some(line) = spec.override_line(&key) {
+                err = err.at_line(line);
+            }
+            return err;
+        }
+    }
+    // Not an overridden key: the well's own text, if it fails by itself, gives the right line.
+    if let Err(own) = parse(original, toml_path, &mut Vec::new()) {
+        return own;
+    }
+    InputError {
+        line: None,
+        message: format!(
+            "{} (with the overrides of {} line {})",
+            e.message,
+            spec.manifest.display(),
+            spec.line
+        ),
+        ..e
+    }
+}
+
+/// The figures of batch.csv from a run's result.
+pub fn metrics_of(r: &RunResult) -> Result<RunMetrics, RunError> {
+    let wear = r
+        .wear
+        .as_ref()
+        .ok_or_else(|| RunError::Simulation("the wear model was not set up".into()))?;
+    let peak = r
+        .longitudinal
+        .polished_rod_load_n
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !peak.is_finite() {
+        return Err(RunError::Simulation("no polished-rod load recorded".into()));
+    }
+    // Side load per contact body: couplings and rod bodies as reported, guides per node.
+    let guides = r
+        .node_stats
+        .iter()
+        .filter(|n| n.body == ContactBody::Guide)
+        .map(|n| n.max_side_load_n);
+    let max_side = r
+        .coupling_side_loads
+        .iter()
+        .chain(&r.rod_side_loads)
+        .map(|s| s.max_n)
+        .chain(guides)
+        .fold(0.0f64, f64::max);
+    Ok(RunMetrics {
+        tubing_life_years: wear.tubing_life_years.unwrap_or(f64::INFINITY),
+        critical_md_m: wear.critical.as_ref().map(|c| c.md),
+        peak_polished_rod_load_n: peak,
+        max_side_load_n: max_side,
+    })
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    run_id: &'a str,
+    well: &'a str,
+    well_name: &'a str,
+    model: u8,
+    cycles: u32,
+    period_s: f64,
+    time_step_s: f64,
+    /// Years; text so that an infinite life (`inf`, no wear) survives JSON.
+    tubing_life_years: String,
+    critical_md_m: Option<f64>,
+    peak_polished_rod_load_n: f64,
+    min_polished_rod_load_n: f64,
+    max_side_load_n: f64,
+    max_coupling_side_load_n: f64,
+    max_rod_side_load_n: f64,
+    impacts: u64,
+}
+
+fn write_outputs(
+    spec: &RunSpec,
+    well: &Well,
+    r: &RunResult,
+    m: &RunMetrics,
+    dir: &Path,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let max_of = |v: &[rodwear_sim::SideLoad]| v.iter().map(|s| s.max_n).fold(0.0f64, f64::max);
+    let summary = Summary {
+        run_id: &spec.id,
+        well: &spec.well_label,
+        well_name: &well.name,
+        model: r.model.number(),
+        cycles: r.cycles,
+        period_s: r.period_s,
+        time_step_s: r.time_step_s,
+        tubing_life_years: fmt_num(m.tubing_life_years),
+        critical_md_m: m.critical_md_m,
+        peak_polished_rod_load_n: m.peak_polished_rod_load_n,
+        min_polished_rod_load_n: r
+            .longitudinal
+            .polished_rod_load_n
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min),
+        max_side_load_n: m.max_side_load_n,
+        max_coupling_side_load_n: max_of(&r.coupling_side_loads),
+        max_rod_side_load_n: max_of(&r.rod_side_loads),
+        impacts: r.impacts,
+    };
+    fs::write(
+        dir.join("summary.json"),
+        serde_json::to_vec_pretty(&summary)?,
+    )?;
+
+    let mut w = csv::Writer::from_path(dir.join("nodes.csv"))?;
+    for n in &r.node_stats {
+        w.serialize(n)?;
+    }
+    w.flush()?;
+
+    let mut w = csv::Writer::from_path(dir.join("side_loads.csv"))?;
+    w.write_record([
+        "body",
+        "number",
+        "x_m",
+        "mean_side_load_n",
+        "max_side_load_n",
+        "contact_fraction",
+    ])?;
+    for (body, list) in [
+        ("coupling", &r.coupling_side_loads),
+        ("rod", &r.rod_side_loads),
+    ] {
+        for s in list {
+            w.write_record([
+                body.to_string(),
+                s.number.to_string(),
+                fmt_num(s.x_m),
+                fmt_num(s.mean_n),
+                fmt_num(s.max_n),
+                fmt_num(s.contact_fraction),
+            ])?;
+        }
+    }
+    w.flush()?;
+
+    if let Some(wear) = &r.wear {
+        let mut w = csv::Writer::from_path(dir.join("wear.csv"))?;
+        w.write_record([
+            "md_m",
+            "energy_per_year_j",
+            "groove_area_per_year_m2",
+            "angle_from_high_side_deg",
+            "depth_after_one_year_m",
+            "life_years",
+        ])?;
+        for b in &wear.bins {
+            w.write_record([
+                fmt_num(b.md),
+                fmt_num(b.energy_per_year),
+                fmt_num(b.area_per_year),
+                fmt_num(b.angle_from_high_side.to_degrees()),
+                fmt_num(b.depth_after_one_year),
+                b.life_years.map(fmt_num).unwrap_or_default(),
+            ])?;
+        }
+        w.flush()?;
+    }
+    Ok(())
+}
