@@ -244,7 +244,6 @@ impl FourBar {
             ("i", g.i),
             ("p", g.p),
             ("h", g.h),
-            ("g", g.g),
             ("r", g.r),
         ] {
             if !(v.is_finite() && v > 0.0) {
@@ -252,6 +251,12 @@ impl FourBar {
                     "conventional geometry {name} must be positive, got {v} m"
                 ));
             }
+        }
+        if !(g.g.is_finite() && g.g >= 0.0) {
+            return Err(format!(
+                "conventional geometry g must be >= 0, got {} m",
+                g.g
+            ));
         }
         if g.h <= g.g {
             return Err(format!(

@@ -1,0 +1,308 @@
+//! Periodic cycles of the paper example well (wells/paper-example): energy balance per cycle,
+//! pump work against the fluid load, the effect of deviation (friction) on the polished-rod
+//! load, compression of the bottom of the string on the downstroke (seed Fig. 4c), fluid
+//! pound, and the PeriodicCycle playback API.
+
+mod common;
+
+use std::path::PathBuf;
+
+use rodwear_longitudinal::*;
+use rodwear_well::{load_well, Trajectory, Well};
+
+fn paper() -> (Well, Trajectory) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../wells/paper-example");
+    let well = load_well(&dir).unwrap();
+    let traj = Trajectory::from_survey(&well.survey).unwrap();
+    (well, traj)
+}
+
+fn geometry(well: &Well, traj: &Trajectory) -> GeometryTable {
+    GeometryTable::from_trajectory(traj, well.rod_string_length() + 20.0, 0.5)
+}
+
+fn run(well: &Well, geometry: GeometryTable) -> PeriodicCycle {
+    run_to_periodic_with_geometry(well, geometry, &CycleOptions::from_well(well)).unwrap()
+}
+
+#[test]
+fn energy_per_cycle_balances() {
+    let (well, traj) = paper();
+    let t = std::time::Instant::now();
+    let c = run_to_periodic(&well, &traj, &CycleOptions::from_well(&well)).unwrap();
+    let e = c.energy;
+    println!(
+        "paper well: {} cycles ({:.2} s), converged {}, last PRL change {:.2e}",
+        c.cycles_run,
+        t.elapsed().as_secs_f64(),
+        c.converged,
+        c.last_change
+    );
+    println!("{e:#?}");
+    assert!(c.converged);
+    // The scheme's discrete energy identity: residual = stored-energy change - gravity and
+    // pressure work, to round-off (checks the bookkeeping of every term).
+    let identity = e.residual_j - (e.stored_energy_change_j - e.gravity_pressure_work_j);
+    println!("identity error {:.2e} J", identity);
+    assert!(identity.abs() < 1e-8 * e.polished_rod_work_j);
+    // Physics: over one periodic cycle the stored energy returns and gravity / buoyancy are
+    // conservative, so polished-rod work = pump work + friction + damping. The cycle repeats
+    // to the periodicity tolerance 1e-3 of the PRL, so the state (and the stored energy,
+    // ~1e4 J here, against ~1.7e5 J of input) repeats to ~1e-3 of itself: residual < 1e-3.
+    println!("relative residual {:.2e}", e.relative_residual);
+    assert!(e.relative_residual.abs() < 1e-3);
+    for term in [
+        e.pump_work_j,
+        e.rod_friction_loss_j,
+        e.damping_loss_j,
+        e.pump_friction_loss_j,
+    ] {
+        assert!(term > 0.0);
+    }
+    // Pump work = fluid load x liquid stroke (full fillage, incompressible up to the
+    // barrel compression, which the delivered travel already excludes).
+    let p = &well.pump;
+    let area = std::f64::consts::PI * p.plunger_diameter.powi(2) / 4.0;
+    let tvd = traj.at(well.rod_string_length()).position.z;
+    let dp = well.tubing.wellhead_pressure + well.fluid.density * 9.80665 * tvd - p.intake_pressure;
+    let expected = dp * area * c.delivered_travel;
+    let err = (e.pump_work_j - expected) / expected;
+    println!(
+        "pump work {:.1} J vs dp A_p x delivered stroke ({:.4} m) = {:.1} J: relative error {:.2e}",
+        e.pump_work_j, c.delivered_travel, expected, err
+    );
+    assert!(err.abs() < 0.01);
+}
+
+/// Mean of (a - b) over the records with t in [t0, t1].
+fn mean_difference(a: &PeriodicCycle, b: &PeriodicCycle, t0: f64, t1: f64) -> f64 {
+    let mut sum = 0.0;
+    let mut n = 0;
+    for (k, t) in a.times().iter().enumerate() {
+        if *t >= t0 && *t <= t1 {
+            sum += a.polished_rod_load()[k] - b.polished_rod_load()[k];
+            n += 1;
+        }
+    }
+    sum / n as f64
+}
+
+#[test]
+fn deviation_friction_raises_the_upstroke_load() {
+    let (well, traj) = paper();
+    let deviated = run(&well, geometry(&well, &traj));
+    let mut frictionless = well.clone();
+    frictionless.longitudinal.friction_coefficient = 0.0;
+    let no_friction = run(&frictionless, geometry(&well, &traj));
+    let straight = run(
+        &well,
+        GeometryTable::vertical(well.rod_string_length() + 20.0),
+    );
+    let (pd, pn, ps) = (
+        deviated.peak_polished_rod_load(),
+        no_friction.peak_polished_rod_load(),
+        straight.peak_polished_rod_load(),
+    );
+    println!(
+        "peak PRL: deviated {pd:.0} N, deviated without friction {pn:.0} N, straightened {ps:.0} N"
+    );
+    println!(
+        "min PRL:  deviated {:.0} N, deviated without friction {:.0} N, straightened {:.0} N",
+        deviated.min_polished_rod_load(),
+        no_friction.min_polished_rod_load(),
+        straight.min_polished_rod_load()
+    );
+    println!("friction changes the peak by {:.0} N ({:.1} %); deviation (vs straightened) by {:.0} N ({:.1} %)",
+        pd - pn, 100.0 * (pd - pn) / pn, pd - ps, 100.0 * (pd - ps) / ps);
+    // Independent estimate: a quasi-static soft-string torque-and-drag integration (the rigid
+    // string moving at the mean polished-rod speed of the window), on the smooth trajectory,
+    // with and without friction. Pick-up (upstroke): bottom load = fluid load + pump friction;
+    // slack-off (downstroke): - pump friction. Viscous drag c m v included.
+    let t = deviated.period();
+    let mean_speed = |t0: f64, t1: f64| {
+        let m = PolishedRodMotion::new(&well.unit, &well.toml_path).unwrap();
+        let n = 200;
+        (0..n)
+            .map(|k| {
+                m.velocity(t0 + (t1 - t0) * (k as f64 + 0.5) / n as f64)
+                    .abs()
+            })
+            .sum::<f64>()
+            / n as f64
+    };
+    let model = LongitudinalModel::new(&well, &traj).unwrap();
+    let p = *model.solver().params();
+    let (v_up, v_down) = (mean_speed(0.6 * t, 0.9 * t), mean_speed(0.1 * t, 0.4 * t));
+    let fluid_load = p.pump.fluid_load();
+    let hook = |mu: f64, up: bool| {
+        let sign = if up { 1.0 } else { -1.0 };
+        let v = if up { v_up } else { v_down };
+        let bottom = if up {
+            fluid_load + p.pump.friction
+        } else {
+            -p.pump.friction
+        };
+        soft_string_top_force(
+            &well,
+            &traj,
+            bottom,
+            sign,
+            mu,
+            p.damping_rate * v,
+            well.unit.stroke * 0.5,
+        )
+    };
+    let mu = well.longitudinal.friction_coefficient;
+    let drag_up = hook(mu, true) - hook(0.0, true);
+    let drag_down = hook(mu, false) - hook(0.0, false);
+    // Mid-upstroke and mid-downstroke (rods moving fast: friction = mu N everywhere).
+    let up = mean_difference(&deviated, &no_friction, 0.6 * t, 0.9 * t);
+    let down = mean_difference(&deviated, &no_friction, 0.1 * t, 0.4 * t);
+    let (eu, ed) = ((up - drag_up) / drag_up, (down - drag_down) / drag_down);
+    println!("soft-string drag: pick-up {drag_up:.0} N, slack-off {drag_down:.0} N; wave model PRL change mid-upstroke {up:.0} N ({:.1} %), mid-downstroke {down:.0} N ({:.1} %)", 100.0 * eu, 100.0 * ed);
+    // What the quasi-static estimate leaves out: inertia and the stress waves (the dynamic
+    // load varies by ~ +-10 kN around the mean in the window, i.e. ~ +-20 % of the effective
+    // force that sets the side load in the build section), mostly averaged out over the
+    // window: 10 %.
+    assert!(eu.abs() < 0.10, "upstroke {up} vs {drag_up}");
+    assert!(ed.abs() < 0.10, "downstroke {down} vs {drag_down}");
+    assert!(pd > pn);
+}
+
+#[test]
+fn bottom_of_the_string_is_compressed_on_the_downstroke() {
+    let (well, traj) = paper();
+    let c = run(&well, geometry(&well, &traj));
+    let env = c.envelope();
+    let length = well.rod_string_length();
+    let eff = env.compression_range(true);
+    let tru = env.compression_range(false);
+    println!("effective compression over MD {eff:?}, true compression over MD {tru:?} (string {length} m)");
+    let (top, bottom) = eff.expect("the bottom must go into effective compression");
+    assert!(top > 0.8 * length && (bottom - length).abs() < 1e-9);
+    let n = c.x().len();
+    let mut down = 0;
+    for k in 0..c.len() {
+        let s = c.snapshot(k);
+        let plunger_velocity = s.velocity[n - 1];
+        if s.effective_force[n - 1] < 0.0 {
+            // Compression only while the plunger moves down (the travelling valve open, pump
+            // friction pushing up on the plunger); it lags the polished rod by the wave
+            // travel time, so this is not the same as 0 < t < T/2.
+            down += 1;
+            assert!(
+                plunger_velocity > 0.0,
+                "compression at t = {} s with the plunger moving up",
+                s.time
+            );
+        }
+        if plunger_velocity < -0.01 {
+            // Plunger upstroke: the whole string in effective tension.
+            assert!(s.effective_force.iter().all(|f| *f > 0.0), "t = {}", s.time);
+        }
+    }
+    println!(
+        "bottom in effective compression for {:.2} s of the {:.1} s cycle",
+        down as f64 * c.period() / c.len() as f64,
+        c.period()
+    );
+    // Mid-downstroke the travelling valve is open: the pump load is the plunger friction only.
+    let mid = c.at(0.25 * c.period());
+    println!(
+        "pump load at mid-downstroke {:.1} N (pump friction {} N)",
+        mid.pump_load, well.pump.friction
+    );
+    assert!((mid.pump_load + well.pump.friction).abs() < 0.01 * well.pump.friction);
+}
+
+#[test]
+fn incomplete_fillage_transfers_the_load_late_in_the_downstroke() {
+    let (mut well, traj) = paper();
+    well.pump.fillage = 0.6;
+    let c = run(&well, geometry(&well, &traj));
+    let card = c.pump_card();
+    let fluid_load = card.iter().fold(0.0f64, |m, p| m.max(p.1));
+    let stroke = c.pump_stroke();
+    // Downstroke (first half): position where the load first falls below half its maximum.
+    let drop = card
+        .iter()
+        .take(c.len() / 2)
+        .find(|p| p.1 < 0.5 * fluid_load)
+        .map(|p| p.0)
+        .unwrap();
+    let expected = (1.0 - well.pump.fillage) * stroke;
+    println!("fillage 0.6: load drops after {drop:.3} m of the {stroke:.3} m plunger stroke, (1 - f) S_p = {expected:.3} m; delivered {:.3} m", c.delivered_travel);
+    // The plunger upstroke (which sets the gas volume) and the downstroke differ by the
+    // plunger's overtravel dynamics: 5 % of the stroke.
+    assert!((drop - expected).abs() < 0.05 * stroke);
+    assert!((c.delivered_travel - well.pump.fillage * stroke).abs() < 0.05 * stroke);
+}
+
+#[test]
+fn playback_is_periodic_and_interpolates_the_records() {
+    let (well, traj) = paper();
+    let c = run(&well, geometry(&well, &traj));
+    let t = c.period();
+    assert!(t / c.len() as f64 <= 0.005 + 1e-12);
+    let a = c.at(3.0);
+    let b = c.at(3.0 + 2.0 * t);
+    let diff = a
+        .effective_force
+        .iter()
+        .zip(&b.effective_force)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(diff < 1e-6);
+    // Midway between two records: the mean of both.
+    let dt = t / c.len() as f64;
+    let (s0, s1, m) = (c.snapshot(10), c.snapshot(11), c.at(10.5 * dt));
+    assert!(
+        (m.polished_rod_load - 0.5 * (s0.polished_rod_load + s1.polished_rod_load)).abs() < 1e-6
+    );
+    // Polished-rod position of the playback follows the unit's motion.
+    let motion = PolishedRodMotion::new(&well.unit, &well.toml_path).unwrap();
+    let worst = (0..c.len())
+        .map(|k| (c.snapshot(k).polished_rod_position - motion.position(c.times()[k])).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "{worst}");
+    let mean = c.mean_effective_force_at(&[0.0, 652.5, 1305.0]);
+    println!("cycle-mean effective force at x = 0 / 652.5 / 1305 m: {mean:?}");
+    assert!(mean[0] > mean[1] && mean[1] > mean[2]);
+}
+
+/// Soft-string torque and drag: integrate the effective force from the bottom (load
+/// `bottom`) to the top of a rigid string whose top is at MD `-top_offset` (mid-stroke),
+/// moving up (`sign` = 1) or down (-1): `dF/ds = -(w_b cos a + sign (mu N + c m v))`,
+/// `N = |F kappa + w_b (e_z - cos a t)|`. Returns the effective force at the top, N.
+fn soft_string_top_force(
+    well: &Well,
+    traj: &Trajectory,
+    bottom: f64,
+    sign: f64,
+    mu: f64,
+    damping_per_mass: f64,
+    top_offset: f64,
+) -> f64 {
+    let r = &well.rods[0];
+    let m = r.density * r.area() + r.coupling_extra_mass() / r.rod_length;
+    let wb = (m - well.fluid.density * m / r.density) * 9.80665;
+    let length = well.rod_string_length();
+    let ds = 0.25;
+    let n = (length / ds) as usize;
+    let mut f = bottom;
+    for k in 0..n {
+        let x = length - (k as f64 + 0.5) * ds;
+        let md = x - top_offset;
+        let (tz, normal) = if md <= 0.0 {
+            (1.0, 0.0)
+        } else {
+            let pt = traj.at(md);
+            let kv = pt.k1 * pt.m1 + pt.k2 * pt.m2;
+            let t = pt.tangent;
+            let g_perp = nalgebra::Vector3::new(0.0, 0.0, 1.0) - t.z * t;
+            (t.z, (f * kv + wb * g_perp).norm())
+        };
+        let w = if md <= 0.0 { m * 9.80665 } else { wb };
+        f += (w * tz + sign * (mu * normal + damping_per_mass * m)) * ds;
+    }
+    f
+}
