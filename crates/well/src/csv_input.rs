@@ -381,6 +381,7 @@ pub fn parse_position_file(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, I
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -56,9 +56,9 @@
 //! `t' = k1 m1 + k2 m2`. At the first station of a vertical top `m1` = north, `m2` = east
 //! (`t x m1 = m2`); a survey starting inclined starts with north and east carried down to the
 //! first tangent by the smallest rotation. The frame is integrated once with RK4 on knots at
-//! most [`KNOT_SPACING`] apart and carried from the nearest knot to any MD by the smallest
-//! rotation between the tangents (error of order `T k^2 d^3 / 12` rad, `d` <= 0.5 m: about
-//! 1e-10 rad in real wells). Then
+//! most [`KNOT_SPACING`] apart and carried from the nearest knot (at most 0.5 m away) to any
+//! MD by the double reflection method of Wang et al. (2008), whose local error is of fifth
+//! order in the step. Then
 //! `k1 = t'.m1`, `k1' = t''.m1`, `k1'' = t'''.m1 + k1 k^2` (and so for `k2`).
 //!
 //! Frenet quantities, for users and the paper's form of the model: `k = |t'|`,
@@ -305,6 +305,32 @@ fn rotate_min(a: &Vector3<f64>, b: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f
         return *x;
     }
     x - (a + b) * (x.dot(b) / (1.0 + c))
+}
+
+/// Rotation-minimising frame vector carried from (position `x0`, tangent `t0`, frame vector
+/// `r0`) to (`x1`, `t1`) by the double reflection method (Wang, Juttler, Zheng and Liu, ACM
+/// Trans. Graphics 27(1), 2008): reflect in the bisector plane of the chord, then in the plane
+/// that takes the reflected tangent to `t1`. Local error of fifth order in the step.
+fn double_reflection(
+    x0: &Vector3<f64>,
+    t0: &Vector3<f64>,
+    r0: &Vector3<f64>,
+    x1: &Vector3<f64>,
+    t1: &Vector3<f64>,
+) -> Vector3<f64> {
+    let v1 = x1 - x0;
+    let c1 = v1.dot(&v1);
+    if c1 < 1e-24 {
+        return rotate_min(t0, t1, r0);
+    }
+    let rl = r0 - v1 * (2.0 / c1 * v1.dot(r0));
+    let tl = t0 - v1 * (2.0 / c1 * v1.dot(t0));
+    let v2 = t1 - tl;
+    let c2 = v2.dot(&v2);
+    if c2 < 1e-30 {
+        return rl;
+    }
+    rl - v2 * (2.0 / c2 * v2.dot(&rl))
 }
 
 /// Orthonormal m1 perpendicular to t, close to `m`.
@@ -578,14 +604,11 @@ impl Trajectory {
         let j = self.jet_in(piece, md);
         let t = j.t;
 
-        // Knot interval and the nearest knot.
+        // Knot interval.
         let local = ((md - piece.s0) / piece.knot_step).floor();
         let kl = (local.max(0.0) as usize).min(piece.knots - 1) + piece.first_knot;
         let kr = kl + 1;
         let (sl, sr) = (self.knot_md[kl], self.knot_md[kr]);
-        let kn = if md - sl <= sr - md { kl } else { kr };
-        let m1 = orthonormalise(&t, &rotate_min(&self.knot_t[kn], &t, &self.knot_m1[kn]));
-        let m2 = t.cross(&m1);
 
         // Position: quintic Hermite on the knot interval.
         let h = sr - sl;
@@ -612,6 +635,18 @@ impl Trajectory {
             0.5 * y2 - 1.5 * y3 + 1.5 * y3 * y - 0.5 * y3 * y2,
         );
         let position = p0 * h0 + a1 * h1 + a2 * h2 + p1 * g0 - b1 * g1 + b2 * g2;
+
+        // Bishop frame carried from the nearest knot by the double reflection method.
+        let (kn, pk) = if md - sl <= sr - md {
+            (kl, p0)
+        } else {
+            (kr, p1)
+        };
+        let m1 = orthonormalise(
+            &t,
+            &double_reflection(&pk, &self.knot_t[kn], &self.knot_m1[kn], &position, &t),
+        );
+        let m2 = t.cross(&m1);
 
         // Bishop curvature vector and derivatives.
         let k1 = j.d1.dot(&m1);

@@ -1,5 +1,7 @@
 //! The bundled example wells load, and their smooth trajectories stay close to minimum curvature.
 
+#![allow(clippy::unwrap_used)]
+
 use std::path::PathBuf;
 
 use rodwear_well::{load_well, Trajectory};
