@@ -347,6 +347,16 @@ impl PeriodicCycle {
         }
     }
 
+    /// (polished-rod position, polished-rod load, pump position, pump load) of record k.
+    pub fn snapshot_scalars(&self, k: usize) -> (f64, f64, f64, f64) {
+        (
+            self.polished_rod_position[k],
+            self.polished_rod_load[k],
+            self.pump_position[k],
+            self.pump_load[k],
+        )
+    }
+
     /// The state at any time t (periodic in t; linear interpolation between records).
     /// `time` of the result is `t` itself.
     pub fn at(&self, t: f64) -> AxialSnapshot {

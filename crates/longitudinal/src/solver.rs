@@ -469,6 +469,12 @@ impl AxialSolver {
         Ok(())
     }
 
+    /// Override the top acceleration used for the polished-rod load's inertia term in
+    /// [`Self::snapshot`] (an externally driven model knows it only per macro step).
+    pub(crate) fn set_top_acceleration(&mut self, a0: f64) {
+        self.a0_last = a0;
+    }
+
     /// Energy terms accumulated since the last [`Self::reset_energy`].
     pub fn energy(&self) -> EnergyTerms {
         self.energy
@@ -612,6 +618,8 @@ pub struct LongitudinalModel {
     h_max: f64,
     /// Pump displacement at the initial (top of stroke) state.
     pump_reference: f64,
+    /// Polished-rod velocity over the previous external macro step, m/s.
+    last_macro_velocity: Option<f64>,
 }
 
 /// Physical solver parameters and the rod grid of a well, validated.
@@ -744,6 +752,7 @@ impl LongitudinalModel {
             motion,
             h_max,
             pump_reference,
+            last_macro_velocity: None,
         })
     }
 
@@ -792,6 +801,13 @@ impl LongitudinalModel {
             let target = start + (polished_rod_position_at_end - start) * k as f64 / n as f64;
             self.solver.step(h, target)?;
         }
+        // The boundary is piecewise linear in time: its acceleration is a spike at each
+        // macro-step boundary. For the polished-rod load's inertia term (the top node's half
+        // segment) use the mean acceleration over the macro step instead.
+        let v = (polished_rod_position_at_end - start) / dt;
+        let a = self.last_macro_velocity.map_or(0.0, |v0| (v - v0) / dt);
+        self.solver.set_top_acceleration(a);
+        self.last_macro_velocity = Some(v);
         Ok(())
     }
 
