@@ -1,8 +1,31 @@
-//! `rodwear trajectory` (to be written).
+//! `rodwear trajectory WELL --out DIR [--spacing 1m]`: the borehole trajectory from the survey.
+//!
+//! Writes into `--out`:
+//! - `trajectory.csv`: `md_m, north_m, east_m, tvd_m, inc_deg, azi_deg, dls_deg_per_30m,
+//!   curvature_per_m, torsion_per_m` every `--spacing` (default 1 m, any length unit) from the
+//!   first to the last station (the last station always included). Positions, inclination,
+//!   azimuth, curvature and torsion are those of the smooth trajectory the simulations use
+//!   (crates/well/src/trajectory.rs); `dls_deg_per_30m` is the minimum-curvature dogleg
+//!   severity of the survey interval containing the MD (of the interval above, at a station).
+//! - `stations.csv`: `md_m, inc_deg, azi_deg, north_m, east_m, tvd_m, dls_deg_per_30m` at the
+//!   survey stations, positions by minimum curvature (the industry standard), DLS of the
+//!   interval ending at the station (0 at the first).
+//! - `plan_view.svg` (north against east, equal scales) and `vertical_section.svg` (TVD against
+//!   the horizontal displacement along the closure azimuth, the direction from the first to
+//!   the last station).
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use rodwear_plot::LinePlot;
+use rodwear_well::units::{parse_quantity, Dimension};
+use rodwear_well::{load_well, Trajectory};
+
 use crate::error::CliError;
+use crate::output::OutputDir;
+
+/// Rows written at most (a guard against `--spacing 1 nm`).
+const MAX_ROWS: f64 = 10_000_000.0;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -11,9 +34,142 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// MD spacing of trajectory.csv, with a unit ("1 m", "0.5m", "10 ft").
+    #[arg(long, default_value = "1 m")]
+    pub spacing: String,
+}
+
+/// Degrees per 30 m from rad/m.
+fn dls_deg_per_30m(rad_per_m: f64) -> f64 {
+    rad_per_m.to_degrees() * 30.0
+}
+
+/// The MDs of trajectory.csv: from the first to the last station every `spacing`, the last
+/// station included.
+pub fn sample_mds(traj: &Trajectory, spacing: f64) -> Vec<f64> {
+    let (a, b) = (traj.start_md(), traj.total_md());
+    let n = ((b - a) / spacing + 1e-9).floor() as usize;
+    let mut v: Vec<f64> = (0..=n).map(|i| a + i as f64 * spacing).collect();
+    if b - v[v.len() - 1] > 1e-9 * spacing.max(1.0) {
+        v.push(b);
+    }
+    v
+}
+
+fn trajectory_csv(traj: &Trajectory, mds: &[f64]) -> String {
+    let mut s = String::with_capacity(mds.len() * 120);
+    s.push_str(
+        "md_m,north_m,east_m,tvd_m,inc_deg,azi_deg,dls_deg_per_30m,curvature_per_m,torsion_per_m\n",
+    );
+    for &md in mds {
+        let p = traj.at(md);
+        let _ = writeln!(
+            s,
+            "{:.4},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.9e},{:.9e}",
+            md,
+            p.position.x,
+            p.position.y,
+            p.position.z,
+            p.inclination.to_degrees(),
+            p.azimuth.to_degrees(),
+            dls_deg_per_30m(traj.dogleg_severity(md)),
+            p.curvature,
+            p.torsion
+        );
+    }
+    s
+}
+
+fn stations_csv(traj: &Trajectory) -> String {
+    let mut s = String::new();
+    s.push_str("md_m,inc_deg,azi_deg,north_m,east_m,tvd_m,dls_deg_per_30m\n");
+    let mc = traj.minimum_curvature_positions();
+    for (i, (st, p)) in traj.survey().stations.iter().zip(&mc).enumerate() {
+        let dls = if i == 0 {
+            0.0
+        } else {
+            dls_deg_per_30m(traj.dogleg_severity(st.md))
+        };
+        let _ = writeln!(
+            s,
+            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6}",
+            st.md,
+            st.inclination.to_degrees(),
+            st.azimuth.to_degrees(),
+            p.x,
+            p.y,
+            p.z,
+            dls
+        );
+    }
+    s
+}
+
+fn plots(name: &str, traj: &Trajectory, mds: &[f64]) -> (String, String) {
+    let pts: Vec<_> = mds.iter().map(|&m| traj.at(m).position).collect();
+    let mc = traj.minimum_curvature_positions();
+    let plan = LinePlot::new(&format!("{name}: plan view"), "East (m)", "North (m)")
+        .line(
+            "smooth trajectory",
+            pts.iter().map(|p| (p.y, p.x)).collect(),
+        )
+        .markers(
+            "survey stations (minimum curvature)",
+            mc.iter().map(|p| (p.y, p.x)).collect(),
+        )
+        .equal_aspect()
+        .to_svg();
+    let last = mc[mc.len() - 1];
+    let closure = last.y.atan2(last.x);
+    let (c, s) = (closure.cos(), closure.sin());
+    let vs = |north: f64, east: f64| north * c + east * s;
+    let section = LinePlot::new(
+        &format!(
+            "{name}: vertical section (closure azimuth {:.1} deg)",
+            rodwear_well::csv_input::normalise_azimuth(closure).to_degrees()
+        ),
+        "Vertical section (m)",
+        "TVD (m)",
+    )
+    .line(
+        "smooth trajectory",
+        pts.iter().map(|p| (vs(p.x, p.y), p.z)).collect(),
+    )
+    .markers(
+        "survey stations (minimum curvature)",
+        mc.iter().map(|p| (vs(p.x, p.y), p.z)).collect(),
+    )
+    .invert_y()
+    .to_svg();
+    (plan, section)
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let _ = (&args.well, &args.out);
-    Err(CliError::Failed("`rodwear trajectory` is not implemented yet".into()))
+    let spacing = parse_quantity(&args.spacing, Dimension::Length)
+        .map_err(|e| CliError::Usage(format!("--spacing: {e}")))?;
+    if spacing <= 0.0 {
+        return Err(CliError::Usage(format!(
+            "--spacing: \"{}\" must be greater than zero",
+            args.spacing
+        )));
+    }
+    let well = load_well(&args.well)?;
+    let traj = Trajectory::from_survey(&well.survey)?;
+    if (traj.total_md() - traj.start_md()) / spacing > MAX_ROWS {
+        return Err(CliError::Usage(format!(
+            "--spacing: \"{}\" would write more than {MAX_ROWS} rows",
+            args.spacing
+        )));
+    }
+    let mds = sample_mds(&traj, spacing);
+    let mut out = OutputDir::new(&args.out)?;
+    out.write("trajectory.csv", trajectory_csv(&traj, &mds))?;
+    out.write("stations.csv", stations_csv(&traj))?;
+    let (plan, section) = plots(&well.name, &traj, &mds);
+    out.write("plan_view.svg", plan)?;
+    out.write("vertical_section.svg", section)?;
+    for path in out.commit()? {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
