@@ -1,5 +1,6 @@
 //! `rodwear longitudinal`: outputs, determinism, and bad input (exit status 2, one clear
 //! message, no partial output).
+#![allow(clippy::unwrap_used)] // tests may unwrap
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -133,6 +133,22 @@ impl GeometryTable {
         (self.tvd.len() - 1) as f64 * self.step
     }
 
+    /// TVD at `md` only (same interpolation as [`Self::at`]), m.
+    #[inline]
+    pub fn tvd_at(&self, md: f64) -> f64 {
+        if md <= 0.0 || md.is_nan() {
+            return self.tvd[0] + if md.is_nan() { 0.0 } else { md };
+        }
+        let last = self.tvd.len() - 1;
+        let r = md / self.step;
+        if r >= last as f64 {
+            return self.tvd[last] + self.tangent[last][2] * (md - self.md_end());
+        }
+        let k = r as usize;
+        let f = r - k as f64;
+        (1.0 - f) * self.tvd[k] + f * self.tvd[k + 1]
+    }
+
     /// Geometry at `md` (linear interpolation; vertical above MD 0, straight beyond the end).
     #[inline]
     pub fn at(&self, md: f64) -> LocalGeometry {

@@ -281,7 +281,7 @@ impl AxialSolver {
         if pr.fluid_density == 0.0 && pr.wellhead_pressure == 0.0 {
             return (0.0, 0.0);
         }
-        let tvd = self.geometry_at(md).tvd;
+        let tvd = self.geometry.tvd_at(md);
         let p = pr.wellhead_pressure + pr.fluid_density * pr.gravity * tvd.max(0.0);
         (p, if md < 0.0 { 0.0 } else { p })
     }

@@ -2,6 +2,7 @@
 //! pump work against the fluid load, the effect of deviation (friction) on the polished-rod
 //! load, compression of the bottom of the string on the downstroke (seed Fig. 4c), fluid
 //! pound, and the PeriodicCycle playback API.
+#![allow(clippy::unwrap_used)] // tests may unwrap
 
 mod common;
 

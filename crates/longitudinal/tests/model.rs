@@ -1,5 +1,6 @@
 //! LongitudinalModel: externally driven stepping (the FMU's doStep) against the unit-driven
 //! stepping, time-step limits, tapered strings, divergence and input errors.
+#![allow(clippy::unwrap_used)] // tests may unwrap
 
 mod common;
 
@@ -147,7 +148,8 @@ fn bad_steps_and_bad_wells_are_errors() {
         m.step(0.01, f64::NAN),
         Err(LongitudinalError::InvalidStep(_))
     ));
-    let cases: Vec<(&str, Box<dyn Fn(&mut rodwear_well::Well)>)> = vec![
+    type Edit = Box<dyn Fn(&mut rodwear_well::Well)>;
+    let cases: Vec<(&str, Edit)> = vec![
         ("pump.fillage", Box::new(|w| w.pump.fillage = 1.5)),
         ("pump.fillage", Box::new(|w| w.pump.fillage = 0.0)),
         ("unit.speed", Box::new(|w| w.unit.speed = 0.0)),

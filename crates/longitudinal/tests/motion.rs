@@ -1,5 +1,6 @@
 //! Polished-rod motion: harmonic, conventional four-bar (against the closed-form extreme
 //! beam angles of API 11E), measured (periodic spline), and their input errors.
+#![allow(clippy::unwrap_used)] // tests may unwrap
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};

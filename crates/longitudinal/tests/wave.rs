@@ -2,6 +2,7 @@
 //! modal damping ratio = the dimensionless damping factor, static stretch under own weight,
 //! under an end load and in a fluid, the exact standing-wave solution under harmonic top
 //! motion, and its convergence order.
+#![allow(clippy::unwrap_used)] // tests may unwrap
 
 mod common;
 

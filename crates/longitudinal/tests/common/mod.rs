@@ -1,5 +1,5 @@
 //! Wells and grids built in code for the longitudinal tests.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::unwrap_used)]
 
 use std::path::PathBuf;
 
