@@ -307,3 +307,43 @@ fn soft_string_top_force(
     }
     f
 }
+
+#[test]
+fn the_periodic_cycle_converges_with_the_grid() {
+    // The dynamometer card (PRL on the record grid) at 10, 5 and 2.5 m segments. The valve
+    // events put steps into the boundary load, so pointwise convergence is at best first
+    // order; the RMS difference between successive refinements must shrink.
+    let (well, traj) = paper();
+    let card = |dx: f64| {
+        let mut opts = CycleOptions::from_well(&well);
+        opts.model.segment_length = Some(dx);
+        opts.tolerance = 1e-4;
+        run_to_periodic_with_geometry(&well, geometry(&well, &traj), &opts).unwrap()
+    };
+    let cards: Vec<PeriodicCycle> = [10.0, 5.0, 2.5].iter().map(|&dx| card(dx)).collect();
+    let rms = |a: &PeriodicCycle, b: &PeriodicCycle| {
+        let n = a.len();
+        (a.polished_rod_load()
+            .iter()
+            .zip(b.polished_rod_load())
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            / n as f64)
+            .sqrt()
+    };
+    let d: Vec<f64> = cards.windows(2).map(|w| rms(&w[0], &w[1])).collect();
+    for (k, c) in cards.iter().enumerate() {
+        println!(
+            "dx = {} m: peak PRL {:.0} N, min {:.0} N, polished-rod work {:.0} J",
+            [10.0, 5.0, 2.5][k],
+            c.peak_polished_rod_load(),
+            c.min_polished_rod_load(),
+            c.energy.polished_rod_work_j
+        );
+    }
+    let orders: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("RMS card differences between refinements {d:?} N, observed orders {orders:?}");
+    assert!(d[1] < d[0], "refining must bring the cards together: {d:?}");
+    // The default 5 m grid is within 0.2 % of the peak load of the 2.5 m grid (RMS).
+    assert!(d[1] < 2e-3 * cards[2].peak_polished_rod_load());
+}
