@@ -11,6 +11,24 @@
 //! * [`cycle`]: [`run_to_periodic`] and the recorded [`PeriodicCycle`] (cards, envelopes,
 //!   energy balance).
 //!
+//! # Modelling choices (each documented where it is implemented)
+//!
+//! * Damping: force `c m u_t` per metre with `c = pi D / tau`, D = well.toml `fluid.damping`,
+//!   tau = sum L_j / a_j the one-way wave travel time; for a uniform rod `c = pi D a / L`, so
+//!   D is the damping ratio of the fixed-free fundamental mode (tested).
+//! * Coulomb friction `mu N` with the soft-string side load
+//!   `N = |F_e kappa + w_b (e_z - cos(a) t)|` per metre, opposing the rod velocity, regularised
+//!   as `v / (|v| + v_eps)` (v_eps = 5 mm/s) and solved implicitly per node in closed form.
+//! * Couplings smeared over their rod (mass and displaced volume); sinker bars and tapers as
+//!   separate grid sections with their own E A and m.
+//! * Pump: barrel pressure as a state between intake and discharge pressure (valves open by
+//!   themselves), liquid compressibility 1.5 GPa over the stroke, fluid pound by a gas length
+//!   of `(1 - f)` of the intake stroke, plunger friction like rod friction.
+//! * Periodic state: max relative change of the polished-rod load between consecutive cycles
+//!   on the record grid below `periodic_tolerance` (or a fixed number of cycles).
+//! * Model 3's time-independent axial force: the cycle-mean effective force,
+//!   [`PeriodicCycle::mean_effective_force`].
+//!
 //! # True and effective force
 //!
 //! The true force F_t is the stress resultant in the steel (E A u_x). The effective force is
