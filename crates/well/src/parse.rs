@@ -318,12 +318,12 @@ impl<'a> Ctx<'a> {
             return err;
         };
         let line = self.line(&span);
-        let (table, key) = key_path_at(self.text, span.start);
-        let join = |k: &str| {
-            if table.is_empty() {
+        let at = key_path_at(self.text, span.start);
+        let join = |t: &str, k: &str| {
+            if t.is_empty() {
                 k.to_string()
             } else {
-                format!("{table}.{k}")
+                format!("{t}.{k}")
             }
         };
         let mut err = InputError::new(self.path, msg.clone()).at_line(line);
@@ -332,17 +332,21 @@ impl<'a> Ctx<'a> {
                 .split_once(", expected")
                 .map(|(_, rest)| format!(" (expected{rest})"))
                 .unwrap_or_default();
+            // On a header line the unknown key is the table itself, in its parent.
+            let t = if at.header { &at.parent } else { &at.table };
             err = err
-                .field(join(name))
+                .field(join(t, name))
                 .message_replace(format!("unknown key `{name}`{expected}"));
         } else if let Some(name) = backticked(&msg, "missing field") {
             err = err
-                .field(join(name))
+                .field(join(&at.table, name))
                 .message_replace(format!("missing key `{name}` (required)"));
-        } else if let Some(k) = key {
-            err = err.field(join(&k));
-        } else if !table.is_empty() {
-            err = err.field(table);
+        } else if at.header {
+            err = err.field(at.table);
+        } else if let Some(k) = at.key {
+            err = err.field(join(&at.table, &k));
+        } else if !at.table.is_empty() {
+            err = err.field(at.table);
         }
         err
     }
@@ -366,9 +370,17 @@ fn backticked<'m>(msg: &'m str, prefix: &str) -> Option<&'m str> {
     Some(&rest[..end])
 }
 
-/// The table path (`rods[1]`, `unit`) in force at byte `offset`, and the key written on that
-/// line, if any. Array-of-tables indices are 0-based.
-fn key_path_at(text: &str, offset: usize) -> (String, Option<String>) {
+/// Where byte `offset` of well.toml is: the table path in force there (`rods[1]`, `unit`;
+/// array-of-tables indices 0-based), the key written on that line, if any, and whether the
+/// line is a table header (then `parent` is the table it sits in, `""` for the root).
+struct KeyPath {
+    table: String,
+    parent: String,
+    key: Option<String>,
+    header: bool,
+}
+
+fn key_path_at(text: &str, offset: usize) -> KeyPath {
     let mut table = String::new();
     let mut counts: Vec<(String, usize)> = Vec::new();
     let mut pos = 0usize;
@@ -377,6 +389,7 @@ fn key_path_at(text: &str, offset: usize) -> (String, Option<String>) {
         pos += line.len();
         let trimmed = line.trim();
         let on_line = offset >= start && offset < pos.max(start + 1);
+        let mut header: Option<String> = None;
         if let Some(name) = trimmed
             .strip_prefix("[[")
             .and_then(|r| r.split_once("]]"))
@@ -392,23 +405,47 @@ fn key_path_at(text: &str, offset: usize) -> (String, Option<String>) {
                     0
                 }
             };
+            header = Some(name.to_string());
             table = format!("{name}[{idx}]");
         } else if let Some(name) = trimmed
             .strip_prefix('[')
             .and_then(|r| r.split_once(']'))
             .map(|(n, _)| n.trim())
         {
+            header = Some(name.to_string());
             table = name.to_string();
         }
         if on_line {
+            if let Some(h) = header {
+                let (parent, key) = match h.rsplit_once('.') {
+                    Some((p, k)) => (p.to_string(), k.to_string()),
+                    None => (String::new(), h),
+                };
+                return KeyPath {
+                    table,
+                    parent,
+                    key: Some(key),
+                    header: true,
+                };
+            }
             let key = trimmed
                 .split_once('=')
                 .map(|(k, _)| k.trim().trim_matches('"').to_string())
-                .filter(|k| !k.is_empty() && !k.starts_with('['));
-            return (table, key);
+                .filter(|k| !k.is_empty());
+            return KeyPath {
+                parent: table.clone(),
+                table,
+                key,
+                header: false,
+            };
         }
     }
-    (table, None)
+    KeyPath {
+        parent: table.clone(),
+        table,
+        key: None,
+        header: false,
+    }
 }
 
 /// An SI value in its SI unit, for messages about defaults.

@@ -1,0 +1,373 @@
+//! well.toml: units, defaults, several tapers, unit kinds, and errors naming line and field.
+
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+
+use rodwear_well::{defaults, parse_well, InputError, RodKind, UnitKind, Well};
+
+const SURVEY: &str = "md_m,inc_deg,azi_deg\n0,0,0\n300,0,0\n600,20,30\n2000,20,30\n";
+
+const BASE: &str = r#"[tubing]
+inner_diameter = "62 mm"
+outer_diameter = "73 mm"
+
+[[rods]]
+diameter = "22 mm"
+length = "900 m"
+rod_length = "9 m"
+coupling_diameter = "46 mm"
+
+[pump]
+plunger_diameter = "38.1 mm"
+
+[unit]
+stroke = "3 m"
+speed = "6 spm"
+"#;
+
+fn parse_with(text: &str, files: &[(&str, &str)]) -> Result<Well, InputError> {
+    parse_well(text, Path::new("w/well.toml"), "w", |name| {
+        let body = if name == "survey.csv" {
+            Some(SURVEY.to_string())
+        } else {
+            files
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, b)| b.to_string())
+        };
+        (
+            PathBuf::from("w").join(name),
+            body.ok_or_else(|| std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")),
+        )
+    })
+}
+
+fn parse(text: &str) -> Result<Well, InputError> {
+    parse_with(text, &[])
+}
+
+fn err(text: &str) -> InputError {
+    match parse(text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+/// The error is at `line`, `field`, and its message contains `words`.
+fn assert_err(e: &InputError, line: usize, field: &str, words: &str) {
+    let s = e.to_string();
+    assert_eq!(e.file, Path::new("w/well.toml"), "{s}");
+    assert_eq!(e.line, Some(line), "{s}");
+    assert_eq!(e.field.as_deref(), Some(field), "{s}");
+    assert!(s.contains(words), "{s} should say {words:?}");
+    assert!(
+        s.starts_with(&format!("w/well.toml:{line}: {field}: ")),
+        "{s}"
+    );
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b.abs().max(1e-30)
+}
+
+#[test]
+fn minimal_well_takes_documented_defaults() {
+    let w = parse(BASE).unwrap();
+    assert_eq!(w.name, "w");
+    assert!(close(w.rods[0].density, defaults::STEEL_DENSITY));
+    assert!(close(
+        w.rods[0].elastic_modulus,
+        defaults::STEEL_ELASTIC_MODULUS
+    ));
+    assert!(close(w.rods[0].coupling_length, 0.1016));
+    assert!(close(w.pump.intake_pressure, 1e6) && close(w.pump.fillage, 1.0));
+    assert!(close(w.fluid.density, 1000.0));
+    assert!(close(w.unit.speed, 0.1) && close(w.unit.stroke, 3.0));
+    assert!(matches!(w.unit.kind, UnitKind::Harmonic));
+    assert!(close(w.transverse.node_spacing, 0.5) && close(w.transverse.restitution, 0.3));
+    assert!(close(w.wear.tubing_wear_factor, 2e-10 / 6894.757293168361));
+    assert!(close(w.tubing.yield_strength, 55e3 * 6894.757293168361));
+    assert!(w.guides.is_empty());
+    // 30.5e6 psi = 210.3 GPa.
+    assert!((defaults::STEEL_ELASTIC_MODULUS - 210.29e9).abs() < 0.01e9);
+}
+
+#[test]
+fn api_coupling_default_from_rod_size() {
+    let w = parse(
+        &BASE
+            .replace("coupling_diameter = \"46 mm\"\n", "")
+            .replace("\"22 mm\"", "\"0.875 in\""),
+    )
+    .unwrap();
+    assert!(close(w.rods[0].coupling_diameter, 1.8125 * 0.0254));
+    // 22 mm is within 0.3 mm of 7/8 in.
+    let w = parse(&BASE.replace("coupling_diameter = \"46 mm\"\n", "")).unwrap();
+    assert!(close(w.rods[0].coupling_diameter, 1.8125 * 0.0254));
+    let e = err(&BASE
+        .replace("coupling_diameter = \"46 mm\"\n", "")
+        .replace("\"22 mm\"", "\"20 mm\""));
+    assert_err(&e, 5, "rods[0].coupling_diameter", "not an API rod size");
+}
+
+#[test]
+fn several_tapers_field_units_and_sinker_bars() {
+    let text = BASE.replace(
+        "[pump]",
+        "[[rods]]\ndiameter = \"0.75 in\"\ncount = 20\nrod_length = \"25 ft\"\ncoupling_diameter = \"1.625 in\"\ndensity = \"490 lb/ft3\"\nelastic_modulus = \"30.5e6 psi\"\n\n[[rods]]\nkind = \"sinker_bar\"\ndiameter = \"1.5 in\"\nlength = \"200 ft\"\nrod_length = \"25 ft\"\ncoupling_diameter = \"1.625 in\"\n\n[pump]",
+    );
+    let w = parse(&text).unwrap();
+    assert_eq!(w.rods.len(), 3);
+    assert_eq!(w.rods[2].kind, RodKind::SinkerBar);
+    assert!(close(w.rods[1].length, 20.0 * 25.0 * 0.3048));
+    assert!(close(
+        w.rods[1].density,
+        490.0 * 0.45359237 / 0.3048f64.powi(3)
+    ));
+    assert!(close(w.rod_string_length(), 900.0 + 152.4 + 60.96));
+    // An error in the second taper names rods[1] and its line.
+    let e = err(&text.replace("\"0.75 in\"", "\"0.75\""));
+    assert_err(&e, 12, "rods[1].diameter", "no unit");
+    let e = err(&text.replace("kind = \"sinker_bar\"", "kind = \"sinker\""));
+    assert_err(&e, 20, "rods[2].kind", "not a rod kind");
+    let e = err(&text.replace("count = 20", "count = 20\nlength = \"100 m\""));
+    assert_err(&e, 13, "rods[1].count", "do not make the length");
+}
+
+#[test]
+fn unknown_keys_are_errors_naming_the_key() {
+    let e = err(&BASE.replace("[pump]\n", "[pump]\nplunger = \"2 in\"\n"));
+    assert_err(&e, 12, "pump.plunger", "unknown key `plunger`");
+    let e = err(&format!("colour = \"red\"\n{BASE}"));
+    assert_err(&e, 1, "colour", "unknown key");
+    let e = err(&BASE.replace(
+        "rod_length = \"9 m\"",
+        "rod_length = \"9 m\"\ngrade = \"D\"",
+    ));
+    assert_err(&e, 9, "rods[0].grade", "unknown key");
+    let e = err(&format!("{BASE}\n[wear]\nlife = 3\n"));
+    assert_err(&e, 19, "wear.life", "unknown key");
+}
+
+#[test]
+fn missing_required_keys() {
+    let e = err(&BASE.replace("plunger_diameter = \"38.1 mm\"\n", ""));
+    assert_eq!(e.field.as_deref(), Some("pump.plunger_diameter"), "{e}");
+    assert!(e.to_string().contains("missing key"), "{e}");
+    let e = err(&BASE.replace("speed = \"6 spm\"\n", ""));
+    assert_err(&e, 14, "unit.speed", "missing key `speed`");
+    let e = err(&BASE.replace("length = \"900 m\"\n", ""));
+    assert_err(&e, 5, "rods[0].length", "missing key");
+}
+
+#[test]
+fn wrong_types_and_units() {
+    let e = err(&BASE.replace("\"3 m\"", "3"));
+    assert_err(&e, 15, "unit.stroke", "\"3\" has no unit");
+    let e = err(&BASE.replace("\"3 m\"", "\"3 lbf\""));
+    assert_err(&e, 15, "unit.stroke", "unit of force");
+    let e = err(&format!("{BASE}\n[pump2]\n"));
+    assert_err(&e, 18, "pump2", "unknown key");
+    let e = err(&BASE.replace("[pump]\n", "[pump]\nfillage = \"0.9\"\n"));
+    assert_err(&e, 12, "pump.fillage", "invalid type");
+}
+
+#[test]
+fn physical_sanity() {
+    let cases: &[(&str, &str, usize, &str, &str)] = &[
+        (
+            "\"22 mm\"",
+            "\"-22 mm\"",
+            6,
+            "rods[0].diameter",
+            "greater than zero",
+        ),
+        (
+            "\"46 mm\"",
+            "\"20 mm\"",
+            9,
+            "rods[0].coupling_diameter",
+            "larger than the rod diameter",
+        ),
+        (
+            "\"46 mm\"",
+            "\"62 mm\"",
+            9,
+            "rods[0].coupling_diameter",
+            "does not fit in the tubing",
+        ),
+        (
+            "\"73 mm\"",
+            "\"60 mm\"",
+            3,
+            "tubing.outer_diameter",
+            "larger than tubing.inner_diameter",
+        ),
+        (
+            "\"6 spm\"",
+            "\"0 spm\"",
+            16,
+            "unit.speed",
+            "greater than zero",
+        ),
+        (
+            "\"3 m\"",
+            "\"-3 m\"",
+            15,
+            "unit.stroke",
+            "greater than zero",
+        ),
+        (
+            "\"900 m\"",
+            "\"2500 m\"",
+            7,
+            "rods[0].length",
+            "ends at 2000.00 m MD",
+        ),
+    ];
+    for (from, to, line, field, words) in cases {
+        assert_err(&err(&BASE.replace(from, to)), *line, field, words);
+    }
+    let pump: &[(&str, &str)] = &[
+        ("fillage = 0", "outside (0, 1]"),
+        ("fillage = 1.2", "outside (0, 1]"),
+    ];
+    for (key, words) in pump {
+        let text = BASE.replace("[pump]\n", &format!("[pump]\n{key}\n"));
+        assert_err(&err(&text), 12, "pump.fillage", words);
+    }
+    let extra: &[(&str, &str, &str)] = &[
+        (
+            "[transverse]\nrestitution = 1.5",
+            "transverse.restitution",
+            "outside [0, 1]",
+        ),
+        ("[transverse]\nmodel = 4", "transverse.model", "not a model"),
+        (
+            "[transverse]\ncontact_rule = \"magic\"",
+            "transverse.contact_rule",
+            "not a contact rule",
+        ),
+        (
+            "[wear]\nruntime_fraction = 0",
+            "wear.runtime_fraction",
+            "outside (0, 1]",
+        ),
+        (
+            "[wear]\nallowed_wall_loss = 1",
+            "wear.allowed_wall_loss",
+            "outside (0, 1)",
+        ),
+        (
+            "[wear]\ncoupling_wear_factor = \"-1e-10 1/psi\"",
+            "wear.coupling_wear_factor",
+            "must not be negative",
+        ),
+        (
+            "[fluid]\ndensity = \"8000 kg/m3\"",
+            "fluid.density",
+            "not lighter than the rods",
+        ),
+    ];
+    for (table, field, words) in extra {
+        // Appended after BASE (16 lines and a blank one): the key is on line 19.
+        assert_err(&err(&format!("{BASE}\n{table}\n")), 19, field, words);
+    }
+    // Zero wear factor is allowed (no wear), negative is not (above).
+    let w = parse(&format!(
+        "{BASE}\n[wear]\ntubing_wear_factor = \"0 1/psi\"\n"
+    ))
+    .unwrap();
+    assert!(w.wear.tubing_wear_factor.abs() < 1e-300);
+}
+
+#[test]
+fn guides_are_read_and_checked() {
+    let g =
+        "\n[[guides]]\nfrom = \"300 m\"\nto = \"600 m\"\nper_rod = 3\nouter_diameter = \"58 mm\"\n";
+    let w = parse(&format!("{BASE}{g}")).unwrap();
+    assert_eq!(w.guides.len(), 1);
+    assert_eq!(w.guides[0].per_rod, 3);
+    assert!(close(w.guides[0].from_md, 300.0) && close(w.guides[0].outer_diameter, 0.058));
+    assert!(close(w.guides[0].wear_factor, defaults::GUIDE_WEAR_FACTOR));
+    let e = err(&format!("{BASE}{}", g.replace("\"600 m\"", "\"200 m\"")));
+    assert_err(&e, 20, "guides[0].to", "larger than guides[0].from");
+    let e = err(&format!("{BASE}{}", g.replace("\"58 mm\"", "\"64 mm\"")));
+    assert_err(&e, 22, "guides[0].outer_diameter", "does not fit");
+    let e = err(&format!("{BASE}{}", g.replace("\"600 m\"", "\"950 m\"")));
+    assert_err(&e, 20, "guides[0].to", "below the bottom of the rod string");
+}
+
+#[test]
+fn conventional_unit_stroke_from_api_geometry() {
+    let unit = "[unit]\nkind = \"conventional\"\nA = \"111.07 in\"\nC = \"96.05 in\"\nI = \"96 in\"\nP = \"132 in\"\nH = \"237.13 in\"\nG = \"86.88 in\"\nR = \"47 in\"\nspeed = \"7 spm\"\n";
+    let text = BASE.replace("[unit]\nstroke = \"3 m\"\nspeed = \"6 spm\"\n", unit);
+    let w = parse(&text).unwrap();
+    let UnitKind::Conventional(g) = &w.unit.kind else {
+        panic!()
+    };
+    assert!(g.clockwise && close(g.a, 111.07 * 0.0254));
+    // Stroke from the extreme beam angles, computed here independently with the law of
+    // cosines: crank and pitman in line at distances P + R and P - R from the crank centre.
+    let inch: f64 = 0.0254;
+    let (a, c, i, p, h, gg, r) = (
+        111.07 * inch,
+        96.05 * inch,
+        96.0 * inch,
+        132.0 * inch,
+        237.13 * inch,
+        86.88 * inch,
+        47.0 * inch,
+    );
+    let k = (i * i + (h - gg).powi(2)).sqrt();
+    let ang = |d: f64| ((c * c + k * k - d * d) / (2.0 * c * k)).acos();
+    let stroke = a * (ang(p + r) - ang(p - r));
+    assert!(
+        close(w.unit.stroke, stroke),
+        "{} vs {stroke}",
+        w.unit.stroke
+    );
+    assert!(
+        w.unit.stroke > 3.0 && w.unit.stroke < 3.4,
+        "{}",
+        w.unit.stroke
+    );
+    // A geometry that cannot turn is rejected; so is a key of another kind.
+    let e = err(&text.replace("R = \"47 in\"", "R = \"120 in\""));
+    assert_eq!(e.field.as_deref(), Some("unit.R"), "{e}");
+    let e = err(&BASE.replace("speed = \"6 spm\"", "speed = \"6 spm\"\nA = \"100 in\""));
+    assert_err(&e, 17, "unit.A", "only used with kind = \"conventional\"");
+}
+
+#[test]
+fn measured_unit_reads_its_position_file() {
+    let unit = "[unit]\nkind = \"measured\"\nposition_file = \"pr.csv\"\n";
+    let text = BASE.replace("[unit]\nstroke = \"3 m\"\nspeed = \"6 spm\"\n", unit);
+    let file = "time_s,position_ft\n0,0\n2.5,5\n5,10\n7.5,5\n10,0\n";
+    let w = parse_with(&text, &[("pr.csv", file)]).unwrap();
+    assert!(close(w.unit.stroke, 10.0 * 0.3048) && close(w.unit.speed, 0.1));
+    let UnitKind::Measured {
+        samples,
+        position_file,
+    } = &w.unit.kind
+    else {
+        panic!()
+    };
+    assert_eq!(samples.len(), 5);
+    assert_eq!(position_file, &PathBuf::from("w/pr.csv"));
+    // Errors in the position file name that file and its line.
+    let e = parse_with(&text, &[("pr.csv", "time_s,position_m\n0,0\n1,x\n2,0\n")]).unwrap_err();
+    assert_eq!(
+        (e.file.as_path(), e.line, e.field.as_deref()),
+        (Path::new("w/pr.csv"), Some(3), Some("position_m"))
+    );
+    let e = parse(&text).unwrap_err();
+    assert_err(&e, 16, "unit.position_file", "cannot read");
+}
+
+#[test]
+fn bad_toml_syntax_names_the_line() {
+    let e = err(&BASE.replace("outer_diameter = \"73 mm\"", "outer_diameter = \"73 mm"));
+    assert_eq!(e.line, Some(3), "{e}");
+}
