@@ -13,7 +13,7 @@
 //! places a guide on each rod whose middle lies in a [`GuideSpec`] interval).
 
 use rodwear_wear::{ContactBody, WearResult};
-use rodwear_well::{GuideSpec, Well};
+use rodwear_well::{defaults, GuideSpec, Well};
 
 /// The load of one rod joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,10 +104,10 @@ pub struct GuideRecommendation {
     pub guides: Vec<GuideSpec>,
 }
 
-/// The guide proposed where none is specified: 3 per rod, 150 mm long, outer diameter 60 % of
-/// the way from the coupling's OD to the tubing ID (so it stands the couplings off the wall and
-/// still passes the tubing drift), and a tubing wear factor of 1/10 of steel-on-steel (molded
-/// polymer guides on steel tubing; calibrate for the material used).
+/// The guide proposed: rodwear_well's guide defaults (4 per rod, 4 in long, tubing wear factor
+/// 2e-11 1/psi: molded polymer on steel, a tenth of steel on steel; calibrate for the material
+/// used), with an outer diameter 60 % of the way from the largest coupling OD to the tubing ID,
+/// so that it stands the couplings off the wall and still passes the tubing.
 pub fn proposed_guide(well: &Well, from_x: f64, to_x: f64) -> GuideSpec {
     let coupling_od = well
         .rods
@@ -118,10 +118,10 @@ pub fn proposed_guide(well: &Well, from_x: f64, to_x: f64) -> GuideSpec {
     GuideSpec {
         from_md: from_x,
         to_md: to_x,
-        per_rod: 3,
+        per_rod: defaults::GUIDES_PER_ROD,
         outer_diameter: coupling_od + 0.6 * (id - coupling_od),
-        length: 0.15,
-        wear_factor: 0.1 * well.wear.tubing_wear_factor,
+        length: defaults::GUIDE_LENGTH,
+        wear_factor: defaults::GUIDE_WEAR_FACTOR,
     }
 }
 

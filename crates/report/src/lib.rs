@@ -6,6 +6,7 @@
 //! - [`guides`]: side load per coupling and the guide recommendation;
 //! - [`summary`]: every number of the report, rounded once ([`Summary`] = summary.json);
 //! - [`html`]: the page, printing the summary's numbers tagged with their JSON path;
+//! - [`pipeline`]: from a [`rodwear_well::Well`] to a [`ReportInput`] through rodwear-sim;
 //! - [`build`]: all files of one well's report, in memory (the CLI writes them atomically).
 //!
 //! The same input gives the same bytes (no time stamps, no hash-map order).
@@ -13,6 +14,7 @@
 pub mod guides;
 pub mod html;
 pub mod input;
+pub mod pipeline;
 pub mod summary;
 
 use std::fmt::Write as _;
@@ -23,6 +25,7 @@ pub use guides::{
 pub use input::{
     AxialRow, Cards, ContactMap, GuidedRun, ReportInput, ReportOptions, RunView, TrajectoryRow,
 };
+pub use pipeline::{prepare, trajectory_table, PipelineOptions, ReportError, Stage};
 pub use summary::{summarize, Summary};
 
 /// The files of one well's report: `(file name, contents)`, in a fixed order.

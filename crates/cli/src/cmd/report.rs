@@ -1,19 +1,203 @@
-//! `rodwear report` (to be written).
+//! `rodwear report WELL... [--year Y] --out DIR`: the annual wear-life report of each well —
+//! report.html (self-contained), summary.json and CSV tables; one subfolder per well name when
+//! several wells are given. Nothing is written unless every well's report was made.
 
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
+use std::time::Instant;
+
+use rodwear_report::{PipelineOptions, ReportError, Stage};
+use rodwear_well::units::{parse_quantity, Dimension};
+use rodwear_well::TransverseModel;
 
 use crate::error::CliError;
+use crate::output::OutputDir;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Well folder or its well.toml.
-    pub well: PathBuf,
-    /// Output folder.
+    /// Well folders or their well.toml files.
+    #[arg(required = true)]
+    pub wells: Vec<PathBuf>,
+    /// Output folder (one subfolder per well name when several wells are given).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// Operating years after which the tubing wall loss is shown.
+    #[arg(long, default_value_t = 1.0)]
+    pub year: f64,
+    /// Transverse cycles simulated from rest (wear and statistics from the last).
+    #[arg(long, default_value_t = 3)]
+    pub cycles: u32,
+    /// Side load per coupling above which rod guides are recommended, with its unit
+    /// (e.g. "200 lbf", "900 N"); default: the well's wear.guide_threshold.
+    #[arg(long)]
+    pub guide_threshold: Option<String>,
+    /// Skip the re-run with the recommended guides.
+    #[arg(long)]
+    pub no_guide_comparison: bool,
+    /// Transverse model 1, 2 or 3 (default: the well's).
+    #[arg(long)]
+    pub model: Option<u8>,
+}
+
+/// Progress on stderr: one line per phase (a live percentage on a terminal).
+struct ProgressLine {
+    label: String,
+    phase: &'static str,
+    shown: i64,
+    tty: bool,
+    started: Instant,
+}
+
+impl ProgressLine {
+    fn new(label: String) -> Self {
+        ProgressLine {
+            label,
+            phase: "",
+            shown: -1,
+            tty: std::io::stderr().is_terminal(),
+            started: Instant::now(),
+        }
+    }
+
+    fn update(&mut self, s: Stage) {
+        let pct = (s.fraction.clamp(0.0, 1.0) * 100.0).floor() as i64;
+        let mut err = std::io::stderr();
+        if s.phase != self.phase {
+            if self.tty && !self.phase.is_empty() {
+                let _ = writeln!(err);
+            }
+            self.phase = s.phase;
+            self.shown = -1;
+        }
+        let step = if self.tty { 1 } else { 25 };
+        if pct / step != self.shown / step || self.shown < 0 {
+            self.shown = pct;
+            let t = self.started.elapsed().as_secs_f64();
+            if self.tty {
+                let _ = write!(err, "\r{}: {} {pct:3} % ({t:.1} s)", self.label, s.phase);
+            } else {
+                let _ = writeln!(err, "{}: {} {pct} % ({t:.1} s)", self.label, s.phase);
+            }
+            let _ = err.flush();
+        }
+    }
+
+    fn done(&mut self) {
+        if self.tty && !self.phase.is_empty() {
+            let _ = writeln!(std::io::stderr());
+        }
+    }
+}
+
+fn map_error(e: ReportError) -> CliError {
+    match e {
+        ReportError::Input(i) => CliError::Input(i),
+        ReportError::Option(m) => CliError::Usage(m),
+        other => CliError::Failed(other.to_string()),
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let _ = (&args.well, &args.out);
-    Err(CliError::Failed("`rodwear report` is not implemented yet".into()))
+    let model = match args.model {
+        None => None,
+        Some(n) => Some(TransverseModel::from_number(n as i64).ok_or_else(|| {
+            CliError::Usage(format!("--model {n}: the transverse model is 1, 2 or 3"))
+        })?),
+    };
+    let guide_threshold = match &args.guide_threshold {
+        None => None,
+        Some(text) => Some(
+            parse_quantity(text, Dimension::Force)
+                .map_err(|e| CliError::Usage(format!("--guide-threshold: {e}")))?,
+        ),
+    };
+    let opts = PipelineOptions {
+        cycles: args.cycles,
+        year: args.year,
+        guide_threshold,
+        compare_guides: !args.no_guide_comparison,
+        model,
+        ..PipelineOptions::default()
+    };
+    // Read every well first: a bad one stops everything before any simulation.
+    let wells = args
+        .wells
+        .iter()
+        .map(|p| rodwear_well::load_well(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let several = wells.len() > 1;
+    if several {
+        let mut names: Vec<&str> = wells.iter().map(|w| w.name.as_str()).collect();
+        names.sort_unstable();
+        if let Some(d) = names.windows(2).find(|p| p[0] == p[1]) {
+            return Err(CliError::Usage(format!(
+                "two wells are named \"{}\": their reports would share a folder",
+                d[0]
+            )));
+        }
+        for w in &wells {
+            if w.name.is_empty() || w.name.contains(['/', '\\']) || w.name.starts_with('.') {
+                return Err(CliError::Usage(format!(
+                    "well name \"{}\" cannot be used as a folder name",
+                    w.name
+                )));
+            }
+        }
+    }
+    let started = Instant::now();
+    let mut reports = Vec::with_capacity(wells.len());
+    for (k, well) in wells.iter().enumerate() {
+        let label = if several {
+            format!("[{}/{}] {}", k + 1, wells.len(), well.name)
+        } else {
+            well.name.clone()
+        };
+        let t0 = Instant::now();
+        let mut line = ProgressLine::new(label.clone());
+        let input = rodwear_report::prepare(well, &opts, &mut |s| line.update(s));
+        line.done();
+        let input = input.map_err(map_error)?;
+        let files = rodwear_report::build(&input).map_err(|e| CliError::Failed(e.to_string()))?;
+        eprintln!(
+            "{label}: report made in {:.1} s",
+            t0.elapsed().as_secs_f64()
+        );
+        reports.push((well.name.clone(), files));
+    }
+    // Stage everything, then move it into place.
+    let mut staged = Vec::with_capacity(reports.len());
+    for (name, files) in &reports {
+        let dir = if several {
+            args.out.join(name)
+        } else {
+            args.out.clone()
+        };
+        let mut out = OutputDir::new(&dir)?;
+        for (file, bytes) in &files.files {
+            out.write(file, bytes)?;
+        }
+        staged.push((dir, out, files));
+    }
+    for (dir, out, files) in staged {
+        out.commit()?;
+        let s = &files.summary;
+        let life = s.tubing_life_years.map_or_else(
+            || "no wear".to_string(),
+            |l| format!("tubing life {l} years"),
+        );
+        let md = s
+            .critical_md_m
+            .map_or_else(String::new, |m| format!(", critical MD {m} m"));
+        println!(
+            "{}: {life}{md} -> {}",
+            s.well,
+            dir.join("report.html").display()
+        );
+    }
+    eprintln!(
+        "rodwear report: {} well(s) in {:.1} s",
+        reports.len(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
 }

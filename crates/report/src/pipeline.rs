@@ -1,0 +1,252 @@
+//! From a well to a report input: trajectory, the coupled run (rodwear-sim), the guide
+//! recommendation and the re-run with the recommended guides.
+
+use rodwear_sim::{Progress, RunResult, SimError, SimOptions};
+use rodwear_well::{InputError, Trajectory, TransverseModel, Well};
+
+use crate::guides::{recommend, side_load_per_coupling};
+use crate::input::{
+    AxialRow, Cards, ContactMap, GuidedRun, ReportInput, ReportOptions, RunView, TrajectoryRow,
+};
+
+/// Why a report could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// Something in the well's files is wrong (exit status 2).
+    #[error("{0}")]
+    Input(#[from] InputError),
+    /// The simulation failed.
+    #[error("{well}: {phase}: {source}")]
+    Sim {
+        well: String,
+        phase: &'static str,
+        source: SimError,
+    },
+    /// A report option is out of range (exit status 2).
+    #[error("{0}")]
+    Option(String),
+    /// The run produced no wear result.
+    #[error("{0}: the simulation returned no wear result")]
+    NoWear(String),
+    #[error("summary.json: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+/// How to make a report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineOptions {
+    /// Transverse cycles from rest (statistics and wear from the last). Default 3.
+    pub cycles: u32,
+    /// Operating years for the wall-loss plot. Default 1.
+    pub year: f64,
+    /// Guide threshold, N; None: the well's `wear.guide_threshold`.
+    pub guide_threshold: Option<f64>,
+    /// Re-run with the recommended guides for the comparison. Default true.
+    pub compare_guides: bool,
+    /// Transverse model; None: the well's.
+    pub model: Option<TransverseModel>,
+    /// Samples per cycle of the contact map. Default 400 (plenty for a 120-column plot).
+    pub map_samples_per_cycle: usize,
+}
+
+impl Default for PipelineOptions {
+    fn default() -> Self {
+        PipelineOptions {
+            cycles: 3,
+            year: 1.0,
+            guide_threshold: None,
+            compare_guides: true,
+            model: None,
+            map_samples_per_cycle: 400,
+        }
+    }
+}
+
+/// Where the pipeline is, for a progress indicator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// "trajectory", "longitudinal", "transverse", "guides: longitudinal", ...
+    pub phase: &'static str,
+    /// Share of the phase done, 0..=1.
+    pub fraction: f64,
+}
+
+/// Sample the trajectory every `step` m of MD (and at the last station).
+pub fn trajectory_table(well: &Well, step: f64) -> Result<Vec<TrajectoryRow>, InputError> {
+    let traj = Trajectory::from_survey(&well.survey)?;
+    let (a, b) = (traj.start_md(), traj.total_md());
+    let n = (((b - a) / step).ceil() as usize).max(1);
+    Ok((0..=n)
+        .map(|k| {
+            let md = (a + k as f64 * step).min(b);
+            let p = traj.at(md);
+            TrajectoryRow {
+                md,
+                north: p.position.x,
+                east: p.position.y,
+                tvd: p.position.z,
+                inclination: p.inclination,
+                azimuth: p.azimuth,
+                dls: traj.dogleg_severity(md),
+            }
+        })
+        .collect())
+}
+
+fn validate(opts: &PipelineOptions, well: &Well) -> Result<f64, ReportError> {
+    if opts.cycles == 0 {
+        return Err(ReportError::Option("--cycles must be at least 1".into()));
+    }
+    if !(opts.year > 0.0 && opts.year.is_finite()) {
+        return Err(ReportError::Option(format!(
+            "--year {} must be a positive number of operating years",
+            opts.year
+        )));
+    }
+    let threshold = opts.guide_threshold.unwrap_or(well.wear.guide_threshold);
+    if !(threshold >= 0.0 && threshold.is_finite()) {
+        return Err(ReportError::Option(format!(
+            "--guide-threshold {threshold} N must be a non-negative force"
+        )));
+    }
+    Ok(threshold)
+}
+
+fn simulate(
+    well: &Well,
+    opts: &PipelineOptions,
+    prefix: Option<&'static str>,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<RunResult, ReportError> {
+    let sim_opts = SimOptions {
+        model: opts.model,
+        cycles: opts.cycles,
+        map_samples_per_cycle: opts.map_samples_per_cycle,
+        wear: true,
+        ..SimOptions::default()
+    };
+    let mut last_phase = "longitudinal";
+    let mut forward = |p: Progress| {
+        last_phase = p.phase;
+        let phase = match (prefix, p.phase) {
+            (None, "longitudinal") => "longitudinal",
+            (None, _) => "transverse",
+            (Some(_), "longitudinal") => "with guides: longitudinal",
+            (Some(_), _) => "with guides: transverse",
+        };
+        progress(Stage {
+            phase,
+            fraction: p.fraction,
+        });
+    };
+    let result = rodwear_sim::run(well, &sim_opts, &mut forward);
+    result.map_err(|source| ReportError::Sim {
+        well: well.name.clone(),
+        phase: if prefix.is_some() {
+            "run with the recommended guides"
+        } else {
+            "simulation"
+        },
+        source,
+    })
+}
+
+fn run_view(run: RunResult) -> Result<RunView, ReportError> {
+    let lon = &run.longitudinal;
+    let cards = Cards {
+        time: lon.time_s.clone(),
+        polished_rod_position: lon.polished_rod_position_m.clone(),
+        polished_rod_load: lon.polished_rod_load_n.clone(),
+        pump_position: lon.pump_position_m.clone(),
+        pump_load: lon.pump_load_n.clone(),
+    };
+    let axial = lon
+        .x_m
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| AxialRow {
+            x,
+            min: lon
+                .min_effective_force_n
+                .get(i)
+                .copied()
+                .unwrap_or(f64::NAN),
+            max: lon
+                .max_effective_force_n
+                .get(i)
+                .copied()
+                .unwrap_or(f64::NAN),
+            mean: lon
+                .mean_effective_force_n
+                .get(i)
+                .copied()
+                .unwrap_or(f64::NAN),
+        })
+        .collect();
+    let (time, x, force_per_length) = run.contact_map.downsample(120, 110);
+    let wear = run
+        .wear
+        .ok_or_else(|| ReportError::NoWear(run.well_name.clone()))?;
+    Ok(RunView {
+        model: run.model.number(),
+        cycles: run.cycles,
+        period: run.period_s,
+        cards,
+        axial,
+        contact_map: ContactMap {
+            time,
+            x,
+            force_per_length,
+        },
+        wear,
+    })
+}
+
+/// Everything a report of `well` needs: the run as given and, when guides are recommended
+/// (and `opts.compare_guides`), the run with them added.
+pub fn prepare(
+    well: &Well,
+    opts: &PipelineOptions,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<ReportInput, ReportError> {
+    let threshold = validate(opts, well)?;
+    progress(Stage {
+        phase: "trajectory",
+        fraction: 0.0,
+    });
+    let trajectory = trajectory_table(well, 1.0)?;
+    progress(Stage {
+        phase: "trajectory",
+        fraction: 1.0,
+    });
+    let run = run_view(simulate(well, opts, None, progress)?)?;
+    let loads = side_load_per_coupling(&run.wear);
+    let recommendation = recommend(well, &loads, threshold);
+    let guided = if opts.compare_guides && !recommendation.guides.is_empty() {
+        let mut guided_well = well.clone();
+        guided_well
+            .guides
+            .extend(recommendation.guides.iter().cloned());
+        let g = simulate(&guided_well, opts, Some("guides"), progress)?;
+        let wear = g
+            .wear
+            .ok_or_else(|| ReportError::NoWear(well.name.clone()))?;
+        Some(GuidedRun {
+            guides: recommendation.guides.clone(),
+            wear,
+        })
+    } else {
+        None
+    };
+    Ok(ReportInput {
+        well: well.clone(),
+        options: ReportOptions {
+            year: opts.year,
+            guide_threshold: threshold,
+        },
+        trajectory,
+        run,
+        recommendation,
+        guided,
+    })
+}
