@@ -262,3 +262,88 @@ fn undamped_free_vibration_conserves_the_discrete_energy() {
     println!("undamped free vibration, 20000 steps: relative energy drift {drift:.2e}");
     assert!(drift < 1e-10, "{drift}");
 }
+
+/// Minimal complex arithmetic for the damped exact solution.
+#[derive(Clone, Copy, Debug)]
+struct C(f64, f64);
+impl C {
+    fn mul(self, o: C) -> C {
+        C(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+    fn div(self, o: C) -> C {
+        let d = o.0 * o.0 + o.1 * o.1;
+        C(
+            (self.0 * o.0 + self.1 * o.1) / d,
+            (self.1 * o.0 - self.0 * o.1) / d,
+        )
+    }
+    fn scale(self, s: f64) -> C {
+        C(self.0 * s, self.1 * s)
+    }
+    fn cos(self) -> C {
+        C(self.0.cos() * self.1.cosh(), -self.0.sin() * self.1.sinh())
+    }
+    fn sqrt(self) -> C {
+        let r = (self.0 * self.0 + self.1 * self.1).sqrt();
+        let re = ((r + self.0) / 2.0).sqrt();
+        let im = ((r - self.0) / 2.0).sqrt().copysign(self.1);
+        C(re, im)
+    }
+    fn expi(theta: f64) -> C {
+        C(theta.cos(), theta.sin())
+    }
+}
+
+/// Max error against the exact damped steady state `u = Re[U cos(k (L - x)) / cos(k L) e^{iwt}]`
+/// with `k^2 = (w^2 - i c w) / a^2` (top `U cos(w t)`, free bottom), relative to its amplitude.
+fn damped_wave_error(dx: f64, t_end: f64) -> f64 {
+    let l = 1000.0;
+    let a = wave_speed();
+    let c = 2.0; // 1/s: a damping ratio of c / (2 w1) = 0.12 for the fundamental
+    let w = 1.3 * PI * a / (2.0 * l); // between the first and second resonance
+    let amp = 0.1;
+    let k = C(w * w, -c * w).sqrt().scale(1.0 / a);
+    let mut s = bare_solver(l, dx, c, 0.0);
+    let shape: Vec<C> = s
+        .grid()
+        .x
+        .iter()
+        .map(|x| k.scale(l - x).cos().div(k.scale(l).cos()).scale(amp))
+        .collect();
+    let h_target = 0.5 * s.stable_time_step();
+    let steps = (t_end / h_target).ceil() as usize;
+    let h = t_end / steps as f64;
+    let u0: Vec<f64> = shape.iter().map(|z| z.0).collect();
+    let v0: Vec<f64> = shape
+        .iter()
+        .map(|z| z.mul(C(0.0, w)).mul(C::expi(-w * h / 2.0)).0)
+        .collect();
+    s.set_state(&u0, &v0, 0.0);
+    for n in 1..=steps {
+        s.step(h, amp * (w * h * n as f64).cos()).unwrap();
+    }
+    let e = C::expi(w * t_end);
+    let scale = shape.iter().fold(0.0f64, |m, z| m.max(z.0.hypot(z.1)));
+    s.displacement()
+        .iter()
+        .zip(&shape)
+        .map(|(u, z)| (u - z.mul(e).0).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+#[test]
+fn exact_damped_steady_state_and_its_convergence() {
+    let t_end = 2.3;
+    let errs: Vec<(f64, f64)> = [20.0, 10.0, 5.0]
+        .iter()
+        .map(|&dx| (dx, damped_wave_error(dx, t_end)))
+        .collect();
+    for (dx, e) in &errs {
+        println!("damped standing wave (c = 2 1/s), dx = {dx} m: max relative error {e:.3e}");
+    }
+    let orders: Vec<f64> = errs.windows(2).map(|p| (p[0].1 / p[1].1).log2()).collect();
+    println!("measured orders {orders:?}");
+    assert!(errs[2].1 < 1e-3, "finest error {}", errs[2].1);
+    assert!(orders.iter().all(|o| *o > 1.8), "orders {orders:?}");
+}

@@ -46,6 +46,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut opts = CycleOptions::from_well(&well);
     opts.fixed_cycles = args.cycles;
     let cycle = run_to_periodic(&well, &trajectory, &opts).map_err(failed)?;
+    if !cycle.converged && args.cycles.is_none() {
+        eprintln!(
+            "warning: {}: not periodic after {} cycles (last relative change of the polished-rod load {:.2e}, tolerance {:.2e}); the last cycle is written",
+            well.name, cycle.cycles_run, cycle.last_change, opts.tolerance
+        );
+    }
 
     let mut out = OutputDir::new(&args.out)?;
     out.write("cards.csv", cards_csv(&cycle))?;
