@@ -246,3 +246,40 @@ fn zero_cycles_and_missing_well_are_bad_input() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn conventional_unit_well_runs() {
+    // wells/3d-build-turn: a conventional unit (API 11E geometry), two tapers, a 3-D well.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let well = wells().join("3d-build-turn");
+    let o = run(&[
+        "longitudinal",
+        well.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--cycles",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let stroke = s["polished_rod_stroke_m"].as_f64().unwrap();
+    let cards = fs::read_to_string(out.join("cards.csv")).unwrap();
+    let positions: Vec<f64> = cards
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let max = positions.iter().copied().fold(0.0, f64::max);
+    assert!(
+        (max - stroke).abs() < 1e-3 * stroke,
+        "card spans the geometric stroke"
+    );
+    // A four-bar unit is not harmonic: the bottom of the stroke is not at half the period.
+    let k_bottom = (0..positions.len())
+        .max_by(|&a, &b| positions[a].total_cmp(&positions[b]))
+        .unwrap();
+    let half = positions.len() / 2;
+    assert!((k_bottom as i64 - half as i64).abs() > 10);
+}

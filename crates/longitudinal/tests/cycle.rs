@@ -237,6 +237,12 @@ fn incomplete_fillage_transfers_the_load_late_in_the_downstroke() {
     // plunger's overtravel dynamics: 5 % of the stroke.
     assert!((drop - expected).abs() < 0.05 * stroke);
     assert!((c.delivered_travel - well.pump.fillage * stroke).abs() < 0.05 * stroke);
+    // The pound (a sudden load drop) still conserves energy over the cycle.
+    println!(
+        "fluid pound energy balance: relative residual {:.2e}",
+        c.energy.relative_residual
+    );
+    assert!(c.energy.relative_residual.abs() < 1e-3);
 }
 
 #[test]
