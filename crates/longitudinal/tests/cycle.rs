@@ -22,6 +22,15 @@ fn geometry(well: &Well, traj: &Trajectory) -> GeometryTable {
     GeometryTable::from_trajectory(traj, well.rod_string_length() + 20.0, 0.5)
 }
 
+/// The paper well's periodic cycle, computed once for the tests of this file.
+fn paper_cycle() -> &'static PeriodicCycle {
+    static CYCLE: std::sync::OnceLock<PeriodicCycle> = std::sync::OnceLock::new();
+    CYCLE.get_or_init(|| {
+        let (well, traj) = paper();
+        run_to_periodic(&well, &traj, &CycleOptions::from_well(&well)).unwrap()
+    })
+}
+
 fn run(well: &Well, geometry: GeometryTable) -> PeriodicCycle {
     run_to_periodic_with_geometry(well, geometry, &CycleOptions::from_well(well)).unwrap()
 }
@@ -29,15 +38,11 @@ fn run(well: &Well, geometry: GeometryTable) -> PeriodicCycle {
 #[test]
 fn energy_per_cycle_balances() {
     let (well, traj) = paper();
-    let t = std::time::Instant::now();
-    let c = run_to_periodic(&well, &traj, &CycleOptions::from_well(&well)).unwrap();
+    let c = paper_cycle();
     let e = c.energy;
     println!(
-        "paper well: {} cycles ({:.2} s), converged {}, last PRL change {:.2e}",
-        c.cycles_run,
-        t.elapsed().as_secs_f64(),
-        c.converged,
-        c.last_change
+        "paper well: {} cycles, converged {}, last PRL change {:.2e}",
+        c.cycles_run, c.converged, c.last_change
     );
     println!("{e:#?}");
     assert!(c.converged);
@@ -91,7 +96,7 @@ fn mean_difference(a: &PeriodicCycle, b: &PeriodicCycle, t0: f64, t1: f64) -> f6
 #[test]
 fn deviation_friction_raises_the_upstroke_load() {
     let (well, traj) = paper();
-    let deviated = run(&well, geometry(&well, &traj));
+    let deviated = paper_cycle();
     let mut frictionless = well.clone();
     frictionless.longitudinal.friction_coefficient = 0.0;
     let no_friction = run(&frictionless, geometry(&well, &traj));
@@ -157,8 +162,8 @@ fn deviation_friction_raises_the_upstroke_load() {
     let drag_up = hook(mu, true) - hook(0.0, true);
     let drag_down = hook(mu, false) - hook(0.0, false);
     // Mid-upstroke and mid-downstroke (rods moving fast: friction = mu N everywhere).
-    let up = mean_difference(&deviated, &no_friction, 0.6 * t, 0.9 * t);
-    let down = mean_difference(&deviated, &no_friction, 0.1 * t, 0.4 * t);
+    let up = mean_difference(deviated, &no_friction, 0.6 * t, 0.9 * t);
+    let down = mean_difference(deviated, &no_friction, 0.1 * t, 0.4 * t);
     let (eu, ed) = ((up - drag_up) / drag_up, (down - drag_down) / drag_down);
     println!("soft-string drag: pick-up {drag_up:.0} N, slack-off {drag_down:.0} N; wave model PRL change mid-upstroke {up:.0} N ({:.1} %), mid-downstroke {down:.0} N ({:.1} %)", 100.0 * eu, 100.0 * ed);
     // What the quasi-static estimate leaves out: inertia and the stress waves (the dynamic
@@ -172,8 +177,8 @@ fn deviation_friction_raises_the_upstroke_load() {
 
 #[test]
 fn bottom_of_the_string_is_compressed_on_the_downstroke() {
-    let (well, traj) = paper();
-    let c = run(&well, geometry(&well, &traj));
+    let (well, _) = paper();
+    let c = paper_cycle();
     let env = c.envelope();
     let length = well.rod_string_length();
     let eff = env.compression_range(true);
@@ -247,8 +252,8 @@ fn incomplete_fillage_transfers_the_load_late_in_the_downstroke() {
 
 #[test]
 fn playback_is_periodic_and_interpolates_the_records() {
-    let (well, traj) = paper();
-    let c = run(&well, geometry(&well, &traj));
+    let (well, _) = paper();
+    let c = paper_cycle();
     let t = c.period();
     assert!(t / c.len() as f64 <= 0.005 + 1e-12);
     let a = c.at(3.0);
