@@ -174,3 +174,19 @@ fn bad_steps_and_bad_wells_are_errors() {
         assert!(e.to_string().contains(field), "{e} should name {field}");
     }
 }
+
+#[test]
+fn the_well_damping_factor_is_the_fundamental_damping_ratio() {
+    // solver_setup turns fluid.damping D into c = pi D / tau; for a uniform string without
+    // couplings tau = L / a, so c = 2 D omega_1 with omega_1 = pi a / (2 L).
+    let mut well = paper_well();
+    well.rods[0].coupling_diameter = well.rods[0].diameter;
+    well.fluid.damping = 0.1;
+    let m = LongitudinalModel::with_geometry(&well, paper_geometry(), &ModelOptions::default())
+        .unwrap();
+    let omega1 = std::f64::consts::PI * wave_speed() / (2.0 * 1305.0);
+    let c = m.solver().params().damping_rate;
+    let zeta = c / (2.0 * omega1);
+    println!("D = 0.1: c = {c:.5} 1/s, c / (2 omega_1) = {zeta:.6}");
+    assert!((zeta - 0.1).abs() < 1e-12);
+}
