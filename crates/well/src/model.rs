@@ -125,8 +125,9 @@ pub struct Pump {
 pub struct Fluid {
     /// Density, kg/m3.
     pub density: f64,
-    /// Dimensionless damping factor of the wave equation, D = c L / (2 a rho A ... ); see the
-    /// longitudinal crate for its exact use. Default 0.05.
+    /// Dimensionless damping factor D of the wave equation: the damping ratio of the
+    /// fundamental fixed-free mode. The longitudinal model applies a force c m u_t per metre
+    /// with c = pi D / tau, tau = sum(L_i / a_i) the one-way wave travel time. Default 0.05.
     pub damping: f64,
 }
 
