@@ -172,20 +172,26 @@ mod tests {
 
     #[test]
     fn crescent_equals_circle_intersection_complement() {
+        let (mut worst, mut worst_q) = (0.0_f64, 0.0_f64);
         for &r in &[0.011, R_COUPLING, 0.029] {
             for &d in &[1e-4, 5e-4, 1e-3, 2.75e-3, 5e-3, 1e-2, r, 1.5 * r] {
                 let exact = PI * r * r - intersection_area(r, R_BORE, R_BORE - r + d);
                 let ours = groove_area(r, R_BORE, d);
                 let rel = (ours - exact).abs() / exact;
                 assert!(rel < 1e-9, "r={r} d={d}: {ours} vs {exact} (rel {rel:e})");
+                worst = worst.max(rel);
                 let quad = quadrature_area(r, R_BORE, d);
                 let relq = (ours - quad).abs() / quad;
                 assert!(
                     relq < 1e-5,
                     "r={r} d={d}: {ours} vs quadrature {quad} (rel {relq:e})"
                 );
+                worst_q = worst_q.max(relq);
             }
         }
+        eprintln!(
+            "crescent vs circle intersection: max rel {worst:.2e}; vs quadrature: {worst_q:.2e}"
+        );
     }
 
     #[test]
@@ -197,6 +203,7 @@ mod tests {
             let exact = groove_area(R_COUPLING, R_BORE, d);
             let lim = groove_area_shallow(R_COUPLING, R_BORE, d);
             let rel = (exact - lim).abs() / exact;
+            eprintln!("shallow limit d = {d:.3e} m: rel error {rel:.3e}");
             if let Some(p) = prev {
                 let ratio = p / rel;
                 assert!(
