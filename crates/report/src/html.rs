@@ -474,6 +474,44 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         wall_plot = wall_plot.line("with recommended guides", pool_max_x(&gp, MAX_POINTS));
     }
     figure(&mut o, &wall_plot.to_svg(), "Depth of the deepest groove of each 0.5 m of tubing (exact crescent of the body that cut it), clearance kept fixed.");
+    // Wear around the hole.
+    let g = wear.grid;
+    if g.bins > 0 && g.sectors > 0 && wear.cell_area_per_year.len() == g.bins * g.sectors {
+        let worn: Vec<usize> = (0..g.bins)
+            .filter(|&k| wear.bins[k].area_per_year > 0.0)
+            .collect();
+        if let (Some(&first), Some(&last)) = (worn.first(), worn.last()) {
+            let ang: Vec<f64> = (0..g.sectors)
+                .map(|j| g.sector_center(j).to_degrees())
+                .collect();
+            // Rows: MD bins from the first to the last worn one, with angle as columns.
+            let rows = first..=last;
+            let md: Vec<f64> = rows.clone().map(|k| g.bin_center(k)).collect();
+            let mut values = Vec::with_capacity(md.len() * g.sectors);
+            for k in rows {
+                for j in 0..g.sectors {
+                    values.push(wear.cell_area_per_year[k * g.sectors + j] * 1e6);
+                }
+            }
+            let (ax, ay, av) = pool_map(&ang, &md, &values, g.sectors, 150);
+            figure(
+                &mut o,
+                &Heatmap::new(
+                    "Tubing wear around the hole",
+                    "Angle from the high side (deg)",
+                    "Measured depth (m)",
+                    "Groove area (mm2/year)",
+                    ax,
+                    ay,
+                    av,
+                )
+                .invert_y()
+                .size(760.0, 520.0)
+                .to_svg(),
+                "Groove area growth per year by MD and side of the hole (180 deg = low side), block maxima.",
+            );
+        }
+    }
     o.push_str("</section>\n");
 
     section(&mut o, "life", "Wear life against depth");
