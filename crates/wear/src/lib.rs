@@ -196,8 +196,12 @@ impl TubingGrid {
     }
 
     fn sector_of(&self, angle: f64) -> usize {
-        let a = angle.rem_euclid(2.0 * PI);
-        ((a / self.sector_width()) as usize).min(self.sectors - 1)
+        let a = if (0.0..2.0 * PI).contains(&angle) {
+            angle
+        } else {
+            angle.rem_euclid(2.0 * PI)
+        };
+        ((a * (self.sectors as f64 / (2.0 * PI))) as usize).min(self.sectors - 1)
     }
 }
 
