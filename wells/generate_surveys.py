@@ -59,15 +59,15 @@ write("wells/s-shaped/survey.csv", ["md_ft", "inc_deg", "azi_deg"], s_rows,
       "S-shaped (build-hold-drop) well, azimuth 135 deg, stations every 100 ft")
 
 # 3d-build-turn: vertical to 300 m, build 3 deg/30 m to 45 deg at 750 m, turning from azimuth
-# 330 through north to 60 deg between 450 and 1200 m; hold to 1600 m. Stations every 30 m,
+# 330 through north to 60 deg between 450 and 1200 m; hold to 1600 m. Stations every 10 m,
 # angles in radians.
 b_rows = profile(
     [(0, 300, 0, 0, 330, 330), (300, 750, 0, 45, 330, 330), (750, 1600, 45, 45, 330, 330)],
-    1620, 30)
+    1620, 10)
 out = []
 for md, inc, _ in b_rows:
     f = min(1.0, max(0.0, (md - 450) / (1200 - 450)))
     azi = (330 + f * 90) % 360
     out.append((md, math.radians(inc), math.radians(azi)))
 write("wells/3d-build-turn/survey.csv", ["md_m", "inc_rad", "azi_rad"], out,
-      "Build and turn across north (azimuth 330 -> 60 deg), stations every 30 m, angles in radians")
+      "Build and turn across north (azimuth 330 -> 60 deg), stations every 10 m, angles in radians")

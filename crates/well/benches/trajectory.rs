@@ -21,7 +21,9 @@ fn bench(c: &mut Criterion) {
         Ok(t) => t,
         Err(e) => panic!("{e}"),
     };
-    c.bench_function("build paper-example trajectory", |b| b.iter(|| black_box(build())));
+    c.bench_function("build paper-example trajectory", |b| {
+        b.iter(|| black_box(build()))
+    });
     let traj = build();
     let n = ((traj.total_md() - traj.start_md()) / 0.5) as usize;
     c.bench_function("sample paper-example every 0.5 m", |b| {

@@ -17,23 +17,40 @@
 //! the stations; the transverse model needs `k'`, `k''` and `T'`. rodwear therefore
 //! interpolates the **unit tangent vector** through the stations:
 //!
-//! 1. Interpolation nodes: the stations, plus points on each minimum-curvature arc (its
-//!    tangent, by spherical interpolation at constant rate) wherever stations are more than
-//!    [`NODE_SPACING`] (5 m) apart. Dense surveys (stations at most 5 m apart, such as an
-//!    analytic helix sampled finely) are interpolated as they are; coarse surveys follow
-//!    their minimum-curvature arcs, with the curvature steps at the stations rounded off over
-//!    about two node intervals on either side.
-//! 2. At each node the tangent `t_i` is known exactly. Its first and second derivatives by MD
-//!    are estimated from the polynomial through the 5 nearest nodes (Fornberg
-//!    finite-difference weights on the actual, uneven spacing; one-sided windows at the ends,
-//!    fewer nodes for a two- to four-node survey). The estimates act on differences
-//!    `t_k - t_i`, so a straight (e.g. vertical) run gives exactly zero derivatives:
-//!    straight sections stay exactly straight, with k = 0 and no NaN.
-//! 3. Between nodes each component is the quintic Hermite polynomial matching value, first
-//!    and second derivative at both ends, so the interpolated vector `v(s)` is C2.
+//! 1. Curvature steps. Each station interval has a minimum-curvature arc with a constant
+//!    curvature vector. Where the arcs on either side of a station have curvature vectors
+//!    differing by more than [`KINK_RELATIVE_STEP`] (15 %) of the larger, the station is a
+//!    *curvature step* (kick-off, end of build, start of a turn, survey noise); elsewhere the
+//!    data are smooth (a constant build, a helix, any smooth well surveyed densely enough).
+//! 2. Segments. Between curvature steps the tangent is interpolated through the stations: its
+//!    first and second derivatives by MD at each station are estimated from the polynomial
+//!    through the 5 nearest stations of the segment (Fornberg finite-difference weights on the
+//!    actual spacing; one-sided at the segment ends; the 3 nearest where the gaps in the five
+//!    differ by more than a factor [`MAX_STENCIL_GAP_RATIO`], since a quartic through very
+//!    uneven gaps oscillates; fewer stations in a short segment; a one-interval segment takes
+//!    the exact derivatives of its arc). The estimates
+//!    act on differences `t_k - t_i`, so a straight (e.g. vertical) run gives exactly zero
+//!    derivatives: straight sections stay exactly straight, with k = 0 and no NaN. Between
+//!    nodes each component is the quintic Hermite polynomial matching value, first and second
+//!    derivative at both ends. On smooth data this is accurate to high order (a helix
+//!    surveyed every 2 m gives k and T to 2e-7).
+//! 3. Blends. A curvature step at station `s_j` cannot be interpolated through: any curve with
+//!    continuous curvature that keeps the measured tangents at `s_j` and at the stations
+//!    beside it must overshoot and ring (the tangent change over each interval is fixed, so
+//!    the curvature must average the arc's on each side while being continuous). Instead the
+//!    step `dk = k_R - k_L` (of the segment derivatives at `s_j`) is spread over
+//!    `[s_j - L, s_j + L]`, `L` = [`BLEND_HALF_WIDTH`] (5 m) or half the shorter neighbouring
+//!    interval: `v(s) = v_segment(s) + dk E(s)` with `E' = S(u) - H(s - s_j)`,
+//!    `S(u) = 3u^2 - 2u^3`, `u = (s - s_j + L) / 2L`, `H` the unit step. The curvature vector
+//!    then moves monotonically from the left arc's to the right arc's along the smoothstep
+//!    `S` (no overshoot), `E` vanishes with its derivative outside the window, and the tangent
+//!    at the station shifts by `0.1875 L dk` (0.09 deg for a 3 deg/30 m kick-off, below the
+//!    resolution of a survey); the curve is offset by `0.1 L^2 dk` beyond the blend (4 mm for
+//!    3 deg/30 m, opposite signs at the start and the end of a build). The blend is exactly a
+//!    quintic in `s`, so it is carried by nodes at `s_j - L`, `s_j`, `s_j + L`.
 //! 4. The tangent is `t = v / |v|` (exactly unit), differentiated three times exactly with a
 //!    Taylor jet of the normalisation. So the tangent is C2 and the curve (the position) C3:
-//!    k and k' are continuous, k'' is bounded with jumps at the nodes.
+//!    k and k' are continuous, k'' is bounded with jumps at the nodes ([`Trajectory::node_md`]).
 //!
 //! Working on the tangent vector, not on inclination and azimuth, avoids the azimuth wrap at
 //! 0/360 degrees and the meaningless azimuth of a vertical station, has no preferred axis (a
@@ -41,14 +58,11 @@
 //!
 //! The position is the integral of the tangent (Gauss-Legendre, 5 points per knot interval of
 //! at most [`KNOT_SPACING`]), interpolated between knots by quintic Hermite polynomials from
-//! the position, tangent and tangent derivative at the knots. It stays within millimetres of
-//! the minimum-curvature positions. Any C1 tangent through the node tangents must cut the
-//! corner where minimum curvature steps its curvature by `dk`: the integral of the tangent
-//! then differs by about `dk h^2 / 12` (`h` the node spacing; from the quintic Hermite
-//! quadrature `h/2 (f0 + f1) + h^2/10 (f0' - f1') + h^3/120 (f0'' + f1'')` summed over the
-//! nodes), 7 mm for a 6 deg/30 m build with 5 m nodes, with opposite signs where a build
-//! starts and ends. This is why coarse surveys are subdivided: with 30 m stations the same
-//! step would move the curve by 13 cm.
+//! the position, tangent and tangent derivative at the knots. Against minimum curvature it
+//! differs by the blends' offsets (millimetres) and, in 3-D sections, by minimum curvature's
+//! own error: minimum curvature joins stations by planar arcs and misses the torsion of a
+//! building-and-turning well (on the 3d-build-turn design surveyed every 30 m it is 14 cm off
+//! the exact curve at TD, while this curve is 6 mm off; every 10 m, 1.6 cm).
 //!
 //! # Frames, curvature and torsion
 //! The Frenet frame is undefined where k = 0 (erratum 5), so the primary frame is the
@@ -77,9 +91,17 @@ use crate::survey::Survey;
 /// Largest spacing of the knots that carry the integrated position and Bishop frame, m.
 pub const KNOT_SPACING: f64 = 1.0;
 
-/// Largest spacing of the interpolation nodes, m: stations farther apart are subdivided
-/// along their minimum-curvature arc (see the module docs).
-pub const NODE_SPACING: f64 = 5.0;
+/// Half-width of the blend that rounds off a curvature step at a station, m (at most half of
+/// each neighbouring station interval). See the module docs.
+pub const BLEND_HALF_WIDTH: f64 = 5.0;
+
+/// Largest ratio of the longest to the shortest station gap in a 5-station derivative
+/// stencil; beyond it the 3 nearest stations are used.
+pub const MAX_STENCIL_GAP_RATIO: f64 = 2.0;
+
+/// A station is a curvature step when the curvature vectors of the minimum-curvature arcs on
+/// either side differ by more than this fraction of the larger one.
+pub const KINK_RELATIVE_STEP: f64 = 0.15;
 
 /// Curvature below which the Frenet torsion and the derivatives of |k| are reported as 0, 1/m
 /// (a radius of curvature of 100 000 km).
@@ -360,6 +382,178 @@ const GL5: [(f64, f64); 5] = [
     (0.906_179_845_938_664, 0.236_926_885_056_189_1),
 ];
 
+/// Quintic Hermite coefficients (in x = (s - s0) / h) from value, first and second
+/// derivative by s at both ends.
+fn hermite(
+    h: f64,
+    (p0, d10, d20): (Vector3<f64>, Vector3<f64>, Vector3<f64>),
+    (p1, d11, d21): (Vector3<f64>, Vector3<f64>, Vector3<f64>),
+) -> [Vector3<f64>; 6] {
+    let m0 = d10 * h;
+    let m1 = d11 * h;
+    let c0 = d20 * (h * h);
+    let c1 = d21 * (h * h);
+    let dp = p1 - p0;
+    [
+        p0,
+        m0,
+        c0 * 0.5,
+        dp * 10.0 - m0 * 6.0 - m1 * 4.0 - c0 * 1.5 + c1 * 0.5,
+        dp * -15.0 + m0 * 8.0 + m1 * 7.0 + c0 * 1.5 - c1,
+        dp * 6.0 - m0 * 3.0 - m1 * 3.0 - c0 * 0.5 + c1 * 0.5,
+    ]
+}
+
+/// Value and first two s-derivatives of a Hermite polynomial at x.
+fn hermite_eval(
+    c: &[Vector3<f64>; 6],
+    inv_h: f64,
+    x: f64,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let v = c[0] + (c[1] + (c[2] + (c[3] + (c[4] + c[5] * x) * x) * x) * x) * x;
+    let v1 = c[1] + (c[2] * 2.0 + (c[3] * 3.0 + (c[4] * 4.0 + c[5] * (5.0 * x)) * x) * x) * x;
+    let v2 = c[2] * 2.0 + (c[3] * 6.0 + (c[4] * 12.0 + c[5] * (20.0 * x)) * x) * x;
+    (v, v1 * inv_h, v2 * (inv_h * inv_h))
+}
+
+/// Tangent derivative of the minimum-curvature arc of an interval at fraction f (0 or 1 here):
+/// its curvature vector.
+fn arc_curvature(a: &Vector3<f64>, b: &Vector3<f64>, beta: f64, h: f64, f: f64) -> Vector3<f64> {
+    if beta < 1e-12 {
+        return Vector3::zeros();
+    }
+    (b * (f * beta).cos() - a * ((1.0 - f) * beta).cos()) * (beta / (h * beta.sin()))
+}
+
+/// The interpolation nodes of the smooth curve (see the module docs): MD, tangent vector `v`
+/// and its first two derivatives.
+#[allow(clippy::type_complexity)]
+fn interpolation_nodes(
+    md: &[f64],
+    t: &[Vector3<f64>],
+    dogleg: &[f64],
+) -> (
+    Vec<f64>,
+    Vec<Vector3<f64>>,
+    Vec<Vector3<f64>>,
+    Vec<Vector3<f64>>,
+) {
+    let n = md.len();
+    let h = |i: usize| md[i + 1] - md[i];
+    // Curvature vectors of the minimum-curvature arcs at both ends of each interval.
+    let k_start: Vec<Vector3<f64>> = (0..n - 1)
+        .map(|i| arc_curvature(&t[i], &t[i + 1], dogleg[i], h(i), 0.0))
+        .collect();
+    let k_end: Vec<Vector3<f64>> = (0..n - 1)
+        .map(|i| arc_curvature(&t[i], &t[i + 1], dogleg[i], h(i), 1.0))
+        .collect();
+    // Curvature steps.
+    let mut kink = vec![false; n];
+    for j in 1..n - 1 {
+        let (l, r) = (&k_end[j - 1], &k_start[j]);
+        let jump = (r - l).norm();
+        kink[j] = jump > 0.0 && jump > KINK_RELATIVE_STEP * l.norm().max(r.norm());
+    }
+    // Derivatives at the stations, per side: from the segment (run of stations between
+    // curvature steps) on the left (ending at j) and on the right (starting at j).
+    let zero = Vector3::zeros();
+    let mut left = vec![(zero, zero); n];
+    let mut right = vec![(zero, zero); n];
+    let mut a = 0;
+    while a < n - 1 {
+        let mut b = a + 1;
+        while b < n - 1 && !kink[b] {
+            b += 1;
+        }
+        let m = b - a + 1;
+        if m == 2 {
+            // A single arc: its exact derivatives (t'' = -k^2 t on a great circle).
+            let kk = (dogleg[a] / h(a)).powi(2);
+            right[a] = (k_start[a], -t[a] * kk);
+            left[b] = (k_end[a], -t[b] * kk);
+        } else {
+            for j in a..=b {
+                // 5 stations where they are evenly spread (gaps within a factor 2), else 3:
+                // a quartic through very uneven gaps oscillates.
+                let window = |width: usize| {
+                    let start = j.saturating_sub(width / 2).max(a).min(b + 1 - width);
+                    let gaps = md[start..start + width].windows(2).map(|w| w[1] - w[0]);
+                    let (lo, hi) = gaps.fold((f64::INFINITY, 0.0f64), |(lo, hi), g| {
+                        (lo.min(g), hi.max(g))
+                    });
+                    (start, width, hi <= MAX_STENCIL_GAP_RATIO * lo)
+                };
+                let (start, width) = match window(m.min(5)) {
+                    (s5, w5, true) => (s5, w5),
+                    _ => {
+                        let (s3, w3, _) = window(m.min(3));
+                        (s3, w3)
+                    }
+                };
+                let (w1, w2) = fd_weights(md[j], &md[start..start + width]);
+                let mut d1 = Vector3::zeros();
+                let mut d2 = Vector3::zeros();
+                for (k, (w1k, w2k)) in w1.iter().zip(&w2).enumerate() {
+                    let diff = t[start + k] - t[j];
+                    d1 += diff * *w1k;
+                    d2 += diff * *w2k;
+                }
+                if j > a {
+                    left[j] = (d1, d2);
+                }
+                if j < b {
+                    right[j] = (d1, d2);
+                }
+            }
+        }
+        a = b;
+    }
+    // Station-interval polynomials of the segments.
+    let polys: Vec<[Vector3<f64>; 6]> = (0..n - 1)
+        .map(|i| {
+            hermite(
+                h(i),
+                (t[i], right[i].0, right[i].1),
+                (t[i + 1], left[i + 1].0, left[i + 1].1),
+            )
+        })
+        .collect();
+    // Nodes: stations; at a curvature step, the station is replaced by the blend over
+    // [s - L, s + L] (window edges on the segments, centre from the blend).
+    let mut nodes: Vec<(f64, Vector3<f64>, Vector3<f64>, Vector3<f64>)> = Vec::with_capacity(n + 2);
+    let mut push = |node: (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>)| {
+        if !matches!(nodes.last(), Some(l) if node.0 <= l.0 + 1e-9) {
+            nodes.push(node);
+        }
+    };
+    for j in 0..n {
+        if j == 0 {
+            push((md[0], t[0], right[0].0, right[0].1));
+        } else if j == n - 1 || !kink[j] {
+            push((md[j], t[j], left[j].0, left[j].1));
+        } else {
+            let l = BLEND_HALF_WIDTH.min(0.5 * h(j - 1)).min(0.5 * h(j));
+            let (v, v1, v2) = hermite_eval(&polys[j - 1], 1.0 / h(j - 1), 1.0 - l / h(j - 1));
+            push((md[j] - l, v, v1, v2));
+            let step = right[j].0 - left[j].0;
+            push((
+                md[j],
+                t[j] + step * (0.1875 * l),
+                (left[j].0 + right[j].0) * 0.5,
+                (left[j].1 + right[j].1) * 0.5 + step * (0.75 / l),
+            ));
+            let (v, v1, v2) = hermite_eval(&polys[j], 1.0 / h(j), l / h(j));
+            push((md[j] + l, v, v1, v2));
+        }
+    }
+    (
+        nodes.iter().map(|x| x.0).collect(),
+        nodes.iter().map(|x| x.1).collect(),
+        nodes.iter().map(|x| x.2).collect(),
+        nodes.iter().map(|x| x.3).collect(),
+    )
+}
+
 impl Trajectory {
     /// Build from a survey (at least two stations, MD strictly increasing, inclination in
     /// [0, pi], finite values, at most 120 degrees between neighbouring stations). Positions
@@ -384,62 +578,19 @@ impl Trajectory {
             dogleg.push(beta);
         }
 
-        // Interpolation nodes: the stations, plus points on the minimum-curvature arcs so that
-        // no two nodes are more than NODE_SPACING apart.
-        let mut node_md = Vec::with_capacity(n);
-        let mut node_t = Vec::with_capacity(n);
-        for i in 0..n - 1 {
-            let h = md[i + 1] - md[i];
-            let sub = (h / NODE_SPACING).ceil().max(1.0) as usize;
-            for k in 0..sub {
-                let f = k as f64 / sub as f64;
-                node_md.push(md[i] + f * h);
-                node_t.push(slerp(&tangents[i], &tangents[i + 1], dogleg[i], f));
-            }
-        }
-        node_md.push(md[n - 1]);
-        node_t.push(tangents[n - 1]);
+        let (node_md, node_t, d1, d2) = interpolation_nodes(&md, &tangents, &dogleg);
         let nn = node_md.len();
-
-        // Derivative estimates at the nodes.
-        let width = nn.min(5);
-        let mut d1 = Vec::with_capacity(nn);
-        let mut d2 = Vec::with_capacity(nn);
-        for i in 0..nn {
-            let start = i.saturating_sub(width / 2).min(nn - width);
-            let xs = &node_md[start..start + width];
-            let (w1, w2) = fd_weights(node_md[i], xs);
-            let mut a = Vector3::zeros();
-            let mut b = Vector3::zeros();
-            for (k, (w1k, w2k)) in w1.iter().zip(&w2).enumerate() {
-                let diff = node_t[start + k] - node_t[i];
-                a += diff * *w1k;
-                b += diff * *w2k;
-            }
-            d1.push(a);
-            d2.push(b);
-        }
 
         // Quintic Hermite pieces and their knots.
         let mut pieces = Vec::with_capacity(nn - 1);
         let mut knot_md = Vec::new();
         for i in 0..nn - 1 {
             let h = node_md[i + 1] - node_md[i];
-            let p0 = node_t[i];
-            let p1 = node_t[i + 1];
-            let m0 = d1[i] * h;
-            let m1 = d1[i + 1] * h;
-            let c0 = d2[i] * (h * h);
-            let c1 = d2[i + 1] * (h * h);
-            let dp = p1 - p0;
-            let c = [
-                p0,
-                m0,
-                c0 * 0.5,
-                dp * 10.0 - m0 * 6.0 - m1 * 4.0 - c0 * 1.5 + c1 * 0.5,
-                dp * -15.0 + m0 * 8.0 + m1 * 7.0 + c0 * 1.5 - c1,
-                dp * 6.0 - m0 * 3.0 - m1 * 3.0 - c0 * 0.5 + c1 * 0.5,
-            ];
+            let c = hermite(
+                h,
+                (node_t[i], d1[i], d2[i]),
+                (node_t[i + 1], d1[i + 1], d2[i + 1]),
+            );
             let knots = (h / KNOT_SPACING).ceil().max(1.0) as usize;
             let knot_step = h / knots as f64;
             let first_knot = knot_md.len();
@@ -542,6 +693,12 @@ impl Trajectory {
     /// Station MDs, m.
     pub fn station_md(&self) -> &[f64] {
         &self.md
+    }
+
+    /// MDs of the interpolation nodes: the stations, and the ends of the blends at curvature
+    /// steps (k'' may jump at these), m.
+    pub fn node_md(&self) -> &[f64] {
+        &self.node_md
     }
 
     /// Index of the interpolation piece containing `md` (clamped).

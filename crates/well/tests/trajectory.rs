@@ -407,7 +407,7 @@ fn derivatives_agree_with_finite_differences() {
     let h = 1e-3;
     let mut worst = [0.0f64; 6];
     for (name, traj) in &all {
-        let nodes: Vec<f64> = traj.station_md().to_vec();
+        let nodes: Vec<f64> = traj.node_md().to_vec();
         // Scale: the largest curvature of the well.
         let kmax = (0..=2000)
             .map(|i| {
@@ -416,13 +416,11 @@ fn derivatives_agree_with_finite_differences() {
             })
             .fold(1e-4, f64::max);
         for w in nodes.windows(2) {
-            // Pieces are at most 5 m; sample points away from any node (nodes lie on multiples
-            // of the sub-interval, and nodes within an interval split it evenly).
-            let len = w[1] - w[0];
-            let sub = (len / 5.0).ceil();
-            let piece = len / sub;
-            for j in 0..sub as usize {
-                let s = w[0] + (j as f64 + 0.37) * piece;
+            // Points inside the interpolation pieces, away from the nodes.
+            let piece = w[1] - w[0];
+            let sub = (piece / 5.0).ceil() as usize;
+            for j in 0..sub {
+                let s = w[0] + (j as f64 + 0.37) / sub as f64 * piece;
                 let p = traj.at(s);
                 let scale = kmax;
                 let dpos = (traj.at(s + h).position - traj.at(s - h).position) / (2.0 * h);
@@ -467,14 +465,13 @@ fn torsion_equals_the_corrected_formula_of_erratum_1() {
         let mut checked = 0;
         let mut worst: f64 = 0.0;
         let mut worst_k: f64 = 0.0;
-        let st = traj.station_md().to_vec();
+        let st = traj.node_md().to_vec();
         for w in st.windows(2) {
-            // Points inside interpolation pieces (nodes split each interval evenly into pieces
-            // of at most 5 m; k'' jumps at nodes, so the differences stay inside a piece).
-            let sub = ((w[1] - w[0]) / 5.0).ceil();
-            let piece = (w[1] - w[0]) / sub;
-            for j in 0..sub as usize {
-                let s = w[0] + (j as f64 + 0.5) * piece;
+            // Points inside interpolation pieces (k'' jumps at nodes, so the differences stay
+            // inside a piece).
+            let sub = ((w[1] - w[0]) / 5.0).ceil() as usize;
+            for j in 0..sub {
+                let s = w[0] + (j as f64 + 0.5) / sub as f64 * (w[1] - w[0]);
                 let p = traj.at(s);
                 let h = 0.01;
                 let (pm, pp) = (traj.at(s - h), traj.at(s + h));
@@ -505,4 +502,104 @@ fn torsion_equals_the_corrected_formula_of_erratum_1() {
         // The same finite differences give k to 2e-5 (checked above): T agrees to that accuracy.
         assert!(worst < 1e-4, "{name}: {worst}");
     }
+}
+
+#[test]
+fn curvature_steps_are_rounded_off_without_overshoot() {
+    // Vertical to 300 m, build 3 deg/30 m to 600 m, hold: 30 m stations. Minimum curvature
+    // steps k from 0 to k_b at 300 m and back at 600 m; the smooth curve must ramp
+    // monotonically within [0, k_b] (no ringing, no overshoot), with zero torsion.
+    let kb = 3f64.to_radians() / 30.0;
+    let st: Vec<(f64, f64, f64)> = (0..=40)
+        .map(|i| {
+            let s = i as f64 * 30.0;
+            (s, (s - 300.0).clamp(0.0, 300.0) * kb, 0.7)
+        })
+        .collect();
+    let traj = Trajectory::from_survey(&survey(st)).unwrap();
+    let l = rodwear_well::trajectory::BLEND_HALF_WIDTH;
+    let mut prev = 0.0;
+    let mut s = 250.0;
+    while s <= 650.0 {
+        let p = traj.at(s);
+        // No overshoot beyond the accuracy of the arc itself (1e-5, below).
+        assert!(
+            p.curvature <= kb * (1.0 + 1e-5),
+            "overshoot {} at {s}",
+            p.curvature / kb
+        );
+        assert!(p.torsion.abs() < 1e-9);
+        if s <= 450.0 {
+            assert!(p.curvature >= prev - 1e-6 * kb, "not monotone at {s}");
+        } else {
+            assert!(p.curvature <= prev + 1e-6 * kb, "not monotone at {s}");
+        }
+        if (s - 300.0).abs() >= l && (s - 600.0).abs() >= l {
+            // Outside the blends: the line, or the arc interpolated from its stations (5-point
+            // derivative estimates, relative error of order (k h)^4 = 7e-6 at 30 m).
+            let expect = if (300.0..=600.0).contains(&s) {
+                kb
+            } else {
+                0.0
+            };
+            assert!(
+                (p.curvature - expect).abs() < 1e-5 * kb,
+                "{s}: {} vs {expect}",
+                p.curvature
+            );
+        }
+        prev = p.curvature;
+        s += 0.1;
+    }
+    // At the station the tangent leaves the measured one by 0.1875 L dk (the blend's shift).
+    let inc = traj.at(300.0).inclination;
+    assert!((inc - 0.1875 * l * kb).abs() < 1e-5 * inc, "{inc}");
+    println!(
+        "kick-off blend: tangent shift at the station {:.4} deg (survey resolution ~0.1 deg), position change {:.2} mm",
+        inc.to_degrees(),
+        (traj.at(1200.0).position - traj.minimum_curvature_positions()[40]).norm() * 1e3
+    );
+}
+
+#[test]
+fn smooth_curve_is_closer_than_minimum_curvature_to_a_smooth_3d_well() {
+    // The 3d-build-turn design (inclination and azimuth linear in MD by sections) surveyed at
+    // 30 m: positions at the stations against the exact curve, integrated finely (Simpson).
+    let inc = |s: f64| ((s - 300.0) / 450.0 * 45.0).clamp(0.0, 45.0).to_radians();
+    let azi = |s: f64| (330.0 + ((s - 450.0) / 750.0).clamp(0.0, 1.0) * 90.0).to_radians();
+    let tan = |s: f64| {
+        Vector3::new(
+            inc(s).sin() * azi(s).cos(),
+            inc(s).sin() * azi(s).sin(),
+            inc(s).cos(),
+        )
+    };
+    let st: Vec<(f64, f64, f64)> = (0..=54)
+        .map(|i| (i as f64 * 30.0, inc(i as f64 * 30.0), azi(i as f64 * 30.0)))
+        .collect();
+    let traj = Trajectory::from_survey(&survey(st.clone())).unwrap();
+    let mc = traj.minimum_curvature_positions();
+    let mut exact = Vector3::zeros();
+    let (mut worst_smooth, mut worst_mc): (f64, f64) = (0.0, 0.0);
+    for (i, &(s, _, _)) in st.iter().enumerate() {
+        if i > 0 {
+            let a = s - 30.0;
+            let n = 3000;
+            let h = 30.0 / n as f64;
+            let mut acc = tan(a) + tan(s);
+            for k in 1..n {
+                acc += tan(a + k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            exact += acc * (h / 3.0);
+        }
+        worst_smooth = worst_smooth.max((traj.at(s).position - exact).norm());
+        worst_mc = worst_mc.max((mc[i] - exact).norm());
+    }
+    println!(
+        "smooth 3-D well at 30 m stations: max position error smooth {:.1} mm, minimum curvature {:.1} mm",
+        worst_smooth * 1e3,
+        worst_mc * 1e3
+    );
+    assert!(worst_smooth < 0.02, "{worst_smooth}");
+    assert!(worst_smooth < worst_mc / 3.0);
 }
