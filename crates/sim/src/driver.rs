@@ -2,7 +2,10 @@
 
 use std::time::Instant;
 
-use rodwear_longitudinal::AxialSnapshot;
+use rodwear_longitudinal::{
+    run_to_periodic, static_effective_force, AxialSnapshot, CycleOptions, LongitudinalModel,
+    PeriodicCycle,
+};
 use rodwear_transverse::stats::{
     std_of_difference, ContactMapRecorder, CycleTable, MonitorRecorder, MonitorTable,
     NodeStatsRecorder, SnapshotRecorder, SnapshotTable,
@@ -11,7 +14,7 @@ use rodwear_transverse::{
     GeometryTable, Mesh, NodalAxial, StepFrame, TransverseParams, TransverseSolver,
 };
 use rodwear_wear::{ContactFrame, ContactNode, TubingGrid, WearAccumulator};
-use rodwear_well::{ContactBody, ContactForceRule, TransverseModel, Well};
+use rodwear_well::{ContactBody, ContactForceRule, Trajectory, TransverseModel, Well};
 
 use crate::error::SimError;
 use crate::result::{
@@ -109,38 +112,246 @@ pub trait AxialCycle {
     fn snapshot(&self, t: f64) -> AxialSnapshot;
 }
 
-/// The coupled simulation for stepping (FMU).
+impl AxialCycle for PeriodicCycle {
+    fn period(&self) -> f64 {
+        PeriodicCycle::period(self)
+    }
+    fn snapshot(&self, t: f64) -> AxialSnapshot {
+        self.at(t)
+    }
+}
+
+/// MD spacing of the transverse geometry table, m.
+const GEOMETRY_STEP: f64 = 0.05;
+
+/// The transverse geometry table of a well: Bishop curvature and gravity components every
+/// 5 cm from the wellhead to below the pump.
+pub fn geometry_table(well: &Well, trajectory: &Trajectory) -> Result<GeometryTable, SimError> {
+    let md_end = well.rod_string_length().max(trajectory.total_md()).max(1.0);
+    Ok(GeometryTable::from_trajectory(trajectory, md_end, GEOMETRY_STEP)?)
+}
+
+/// The coupled simulation for stepping (FMU): the live longitudinal model and the
+/// transverse model advance together.
+#[derive(Debug, Clone)]
 pub struct Simulation {
-    _private: (),
+    well: Well,
+    trajectory: Trajectory,
+    opts: SimOptions,
+    longitudinal: LongitudinalModel,
+    initial_longitudinal: LongitudinalModel,
+    solver: TransverseSolver,
+    axial: NodalAxial,
+    initial_axial: NodalAxial,
+    snapshot: AxialSnapshot,
+    wear: Option<WearAccumulator>,
+    initial_wear: Option<WearAccumulator>,
+    /// Largest tension seen, N (for the transverse stability limit).
+    max_tension: f64,
+    time: f64,
 }
 
 impl Simulation {
-    /// Build trajectory, longitudinal model, transverse model and wear accumulator.
+    /// Build trajectory, longitudinal model, transverse model and wear accumulator, at rest
+    /// on the borehole axis at the top of the stroke (eq. 22). Model 3 needs its static
+    /// axial force: the cycle mean of the effective force, from one periodic run of the
+    /// well's own unit.
     pub fn new(well: &Well, opts: &SimOptions) -> Result<Simulation, SimError> {
-        let _ = (well, opts);
-        Err(SimError::Unavailable("the live longitudinal model"))
+        let trajectory = Trajectory::from_survey(&well.survey)?;
+        let geometry = geometry_table(well, &trajectory)?;
+        let longitudinal = LongitudinalModel::new(well, &trajectory)?;
+        let snapshot = longitudinal.snapshot();
+        let (mesh, params) = transverse_setup(well, opts)?;
+        let mut axial = NodalAxial::zeros(mesh.len(), 0.0);
+        axial.fill_from_snapshot(&snapshot, &mesh);
+        axial.time = 0.0;
+        let x: Vec<f64> = mesh.nodes().iter().map(|p| p.x).collect();
+        let model = params.model;
+        let wear = if opts.wear {
+            Some(wear_accumulator(well, &mesh)?)
+        } else {
+            None
+        };
+        let mut solver = TransverseSolver::new(mesh, geometry, params, &axial)?;
+        if model == TransverseModel::Three {
+            solver.set_static_force(static_effective_force(well, &trajectory, &x)?)?;
+        }
+        let max_tension = axial.force.iter().copied().fold(0.0, f64::max);
+        Ok(Simulation {
+            well: well.clone(),
+            trajectory,
+            opts: opts.clone(),
+            initial_longitudinal: longitudinal.clone(),
+            longitudinal,
+            solver,
+            initial_axial: axial.clone(),
+            axial,
+            snapshot,
+            initial_wear: wear.clone(),
+            wear,
+            max_tension,
+            time: 0.0,
+        })
     }
 
-    /// Advance the coupled models by `dt` seconds.
+    /// Advance the coupled models by `dt` seconds. The longitudinal model moves first over
+    /// each transverse sub-step (it sub-steps itself), then the transverse model follows with
+    /// the axial force varying linearly over the sub-step; the wear accumulator sees every
+    /// transverse step. With [`Drive::PolishedRod`] the polished rod moves linearly to the
+    /// given position over `dt`.
     pub fn step(&mut self, dt: f64, drive: Drive) -> Result<(), SimError> {
-        let _ = (dt, drive);
-        Err(SimError::Unavailable("the live longitudinal model"))
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(SimError::BadOption {
+                name: "dt",
+                value: format!("{dt} s"),
+                expected: "a positive, finite communication step",
+            });
+        }
+        // Margin on the largest tension seen so far: the force grows within a step.
+        let limit = self
+            .opts
+            .time_step
+            .or(self.well.transverse.time_step)
+            .unwrap_or(f64::INFINITY)
+            .min(self.solver.stable_time_step(1.25 * self.max_tension));
+        let n = (dt / limit - 1e-9).ceil().max(1.0) as usize;
+        let h = dt / n as f64;
+        let start = self.snapshot.polished_rod_position;
+        let t0 = self.time;
+        for k in 1..=n {
+            match drive {
+                Drive::Internal => self.longitudinal.step_internal(h)?,
+                Drive::PolishedRod { position_m } => {
+                    let target = start + (position_m - start) * k as f64 / n as f64;
+                    self.longitudinal.step(h, target)?
+                }
+            }
+            self.snapshot = self.longitudinal.snapshot();
+            let t = t0 + h * k as f64;
+            self.axial.fill_from_snapshot(&self.snapshot, self.solver.mesh());
+            self.axial.time = t;
+            let peak = self.axial.force.iter().copied().fold(0.0, f64::max);
+            if peak > self.max_tension {
+                self.max_tension = peak;
+            }
+            self.solver.step(&self.axial)?;
+            if let Some(w) = self.wear.as_mut() {
+                let f = self.solver.frame();
+                w.observe(&ContactFrame {
+                    time: f.time,
+                    dt: f.dt,
+                    md: f.md,
+                    force_per_length: f.force_per_length,
+                    angle_from_high_side: f.angle_from_high_side,
+                    axial_velocity: f.axial_velocity,
+                });
+            }
+        }
+        self.time = t0 + dt;
+        Ok(())
     }
 
     /// The current outputs.
     pub fn outputs(&self) -> Outputs {
-        Outputs::default()
+        let f = self.solver.frame();
+        let nodes = self.solver.mesh().nodes();
+        let mut max = (0.0, 0.0);
+        let mut couplings = 0;
+        let bins = self.opts.depth_bins.max(1);
+        let bottom = self.well.rod_string_length();
+        let bin_len = bottom / bins as f64;
+        let mut binned = vec![0.0f64; bins];
+        for (i, p) in nodes.iter().enumerate() {
+            let q = f.force_per_length[i];
+            if q > max.0 {
+                max = (q, f.md[i]);
+            }
+            if f.in_contact[i] && p.body == ContactBody::Coupling {
+                couplings += 1;
+            }
+            let md = f.md[i];
+            if md >= 0.0 && bin_len > 0.0 {
+                let b = ((md / bin_len) as usize).min(bins - 1);
+                binned[b] = binned[b].max(q);
+            }
+        }
+        let wear_depth = self
+            .wear
+            .as_ref()
+            .filter(|w| w.observed_time() > 0.0)
+            .map(|w| {
+                w.finish(self.time)
+                    .bins
+                    .iter()
+                    .map(|b| b.depth_after_one_year)
+                    .fold(0.0, f64::max)
+            })
+            .unwrap_or(0.0);
+        Outputs {
+            time_s: self.time,
+            polished_rod_position_m: self.snapshot.polished_rod_position,
+            polished_rod_load_n: self.snapshot.polished_rod_load,
+            pump_load_n: self.snapshot.pump_load,
+            max_contact_force_n_per_m: max.0,
+            max_contact_md_m: max.1,
+            couplings_in_contact: couplings,
+            max_tubing_wear_depth_m: wear_depth,
+            bin_bottom_md_m: (1..=bins).map(|k| k as f64 * bin_len).collect(),
+            contact_force_bins_n_per_m: binned,
+        }
     }
 
     /// Back to t = 0: at rest on the borehole axis at the top of the stroke (eq. 22).
     pub fn reset(&mut self) -> Result<(), SimError> {
-        Err(SimError::Unavailable("the live longitudinal model"))
+        self.longitudinal = self.initial_longitudinal.clone();
+        self.snapshot = self.longitudinal.snapshot();
+        self.axial.copy_from(&self.initial_axial);
+        self.solver.reset(&self.initial_axial);
+        self.wear.clone_from(&self.initial_wear);
+        self.max_tension = self.axial.force.iter().copied().fold(0.0, f64::max);
+        self.time = 0.0;
+        Ok(())
     }
 
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
-        0.0
+        self.time
     }
+
+    /// The transverse state after the last step (per-node force, distance, contact).
+    pub fn frame(&self) -> StepFrame<'_> {
+        self.solver.frame()
+    }
+
+    /// The transverse nodes.
+    pub fn nodes(&self) -> &[rodwear_transverse::TransverseNode] {
+        self.solver.mesh().nodes()
+    }
+
+    /// The trajectory the run uses.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+
+    /// Wear accumulated so far (None without the wear model).
+    pub fn wear(&self) -> Option<rodwear_wear::WearResult> {
+        self.wear.as_ref().map(|w| w.finish(self.time))
+    }
+}
+
+/// Mesh and transverse parameters of a well with the run's overrides.
+fn transverse_setup(well: &Well, opts: &SimOptions) -> Result<(Mesh, TransverseParams), SimError> {
+    let mesh = Mesh::build(
+        &well.rods,
+        &well.guides,
+        well.tubing.inner_diameter,
+        well.fluid.density,
+        well.transverse.node_spacing,
+    )?;
+    let mut params = TransverseParams::from_well(well);
+    params.model = opts.model.unwrap_or(well.transverse.model);
+    params.contact_rule = opts.contact_rule.unwrap_or(well.transverse.contact_rule);
+    Ok((mesh, params))
 }
 
 /// The full batch / CLI run of one model: longitudinal to its periodic state, then
@@ -150,8 +361,14 @@ pub fn run(
     opts: &SimOptions,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<RunResult, SimError> {
-    let _ = (well, opts, progress);
-    Err(SimError::Unavailable("the longitudinal model (run_to_periodic)"))
+    let trajectory = Trajectory::from_survey(&well.survey)?;
+    progress(Progress {
+        phase: "longitudinal",
+        fraction: 0.0,
+    });
+    let cycle = run_to_periodic(well, &trajectory, &CycleOptions::from_well(well))?;
+    let geometry = geometry_table(well, &trajectory)?;
+    run_with(well, opts, geometry, &cycle, progress)
 }
 
 /// The transverse part of [`run`] with the geometry and the axial cycle given.
@@ -186,18 +403,9 @@ pub fn run_with(
             });
         }
     }
-    let model = opts.model.unwrap_or(well.transverse.model);
-    let rule = opts.contact_rule.unwrap_or(well.transverse.contact_rule);
-    let mesh = Mesh::build(
-        &well.rods,
-        &well.guides,
-        well.tubing.inner_diameter,
-        well.fluid.density,
-        well.transverse.node_spacing,
-    )?;
-    let mut params = TransverseParams::from_well(well);
-    params.model = model;
-    params.contact_rule = rule;
+    let (mesh, params) = transverse_setup(well, opts)?;
+    let model = params.model;
+    let rule = params.contact_rule;
 
     // Axial samples of the cycle on the longitudinal grid: the cycle is sampled every
     // `sample_dt` and interpolated linearly in between.
@@ -284,6 +492,9 @@ pub fn run_with(
         }
         None => dt_stable,
     };
+    if std::env::var_os("RODWEAR_DEBUG").is_some() {
+        eprintln!("max tension {max_tension} N, stable dt {dt_stable} s, chosen {dt} s");
+    }
     // Whole number of steps per sample interval.
     let sub = (sample_dt / dt).ceil().max(1.0) as usize;
     let dt = sample_dt / sub as f64;

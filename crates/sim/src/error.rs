@@ -1,6 +1,8 @@
 //! The driver's error: one variant per layer, wrapping theirs.
 
+use rodwear_longitudinal::LongitudinalError;
 use rodwear_transverse::TransverseError;
+use rodwear_well::InputError;
 use rodwear_wear::WearError;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -12,9 +14,12 @@ pub enum SimError {
         value: String,
         expected: &'static str,
     },
+    /// Bad input found while building the run (e.g. the survey cannot make a trajectory).
+    #[error("{0}")]
+    Input(#[from] InputError),
     /// The longitudinal model failed (bad input it detected, or no periodic state).
     #[error("longitudinal model: {0}")]
-    Longitudinal(String),
+    Longitudinal(#[from] LongitudinalError),
     /// The transverse model failed (bad mesh or parameters, divergence with node and time).
     #[error("transverse model: {0}")]
     Transverse(#[from] TransverseError),

@@ -26,7 +26,10 @@ mod driver;
 mod error;
 mod result;
 
-pub use driver::{compare, run, run_with, AxialCycle, Drive, Outputs, Progress, SimOptions, Simulation};
+pub use driver::{
+    compare, geometry_table, run, run_with, AxialCycle, Drive, Outputs, Progress, SimOptions,
+    Simulation,
+};
 pub use error::SimError;
 pub use result::{
     ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, RunResult, SideLoad,

@@ -136,11 +136,10 @@ impl Mesh {
             let taper = &tapers[t];
             let n_sub = ((len / spacing).round() as usize).max(1);
             let h = len / n_sub as f64;
-            let start = if r == 0 { 0 } else { 1 };
             if r == 0 {
                 nodes.push(rod_node(taper, t, 1, 0.0, big_r));
             }
-            for j in start..=n_sub {
+            for j in 1..=n_sub {
                 let x = rtop + j as f64 * h;
                 let x = if j == n_sub { rtop + len } else { x };
                 if j == n_sub && r + 1 < n_rods {
@@ -160,16 +159,9 @@ impl Mesh {
         let h: Vec<f64> = nodes.windows(2).map(|p| p[1].x - p[0].x).collect();
         // Masses, weights, stiffness from the intervals on each side.
         let interval_taper: Vec<usize> = (0..h.len())
-            .map(|i| {
-                // The interval belongs to the taper of its lower node unless that node is a
-                // coupling at a taper change; use the taper of the rod holding the interval.
-                let rod = if nodes[i + 1].coupling.is_some() {
-                    nodes[i + 1].rod
-                } else {
-                    nodes[i + 1].rod
-                };
-                rods[rod - 1].0
-            })
+            // The interval belongs to the rod of its lower node (a coupling node carries the
+            // number of the rod above it).
+            .map(|i| rods[nodes[i + 1].rod - 1].0)
             .collect();
         let n = nodes.len();
         let mut mass_per_length = vec![0.0; n];
@@ -369,5 +361,98 @@ fn rod_node(taper: &RodTaper, t: usize, rod: usize, x: f64, big_r: f64) -> Trans
         taper: t,
         rod,
         coupling: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rodwear_well::RodKind;
+
+    fn taper(length: f64, d: f64) -> RodTaper {
+        RodTaper {
+            kind: RodKind::Rod,
+            diameter: d,
+            length,
+            rod_length: 9.0,
+            coupling_diameter: 0.046,
+            coupling_length: 0.1,
+            density: 7800.0,
+            elastic_modulus: 210e9,
+        }
+    }
+
+    #[test]
+    fn couplings_fall_on_nodes_and_mass_adds_up() {
+        let tapers = [taper(1305.0, 0.022)];
+        let mesh = Mesh::build(&tapers, &[], 0.062, 900.0, 0.5).unwrap();
+        assert_eq!(mesh.len(), 2611);
+        assert_eq!(mesh.rod_count(), 145);
+        let couplings: Vec<&TransverseNode> = mesh
+            .nodes()
+            .iter()
+            .filter(|n| n.body == ContactBody::Coupling)
+            .collect();
+        assert_eq!(couplings.len(), 144);
+        for (k, c) in couplings.iter().enumerate() {
+            assert!((c.x - 9.0 * (k + 1) as f64).abs() < 1e-9);
+            assert_eq!(c.coupling, Some(k + 1));
+            assert!((c.clearance - (0.031 - 0.023)).abs() < 1e-12);
+        }
+        assert!(mesh.intervals().iter().all(|&h| (h - 0.5).abs() < 1e-9));
+        let total: f64 = mesh.nodes().iter().map(|n| n.mass).sum();
+        let exact = tapers[0].density * tapers[0].area() * 1305.0
+            + 144.0 * tapers[0].coupling_extra_mass();
+        assert!((total - exact).abs() < 1e-9 * exact, "{total} vs {exact}");
+        let trib: f64 = mesh.nodes().iter().map(|n| n.tributary_length).sum();
+        assert!((trib - 1305.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn taper_changes_give_non_uniform_intervals_without_tiny_ones() {
+        // 7/8 in over 3/4 in, lengths not multiples of the rod length.
+        let tapers = [taper(400.5, 0.0222), taper(600.2, 0.0191)];
+        let mesh = Mesh::build(&tapers, &[], 0.062, 900.0, 0.5).unwrap();
+        let hmin = mesh.intervals().iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(hmin > 0.25, "{hmin}");
+        assert!((mesh.length() - 1000.7).abs() < 1e-9);
+        // A coupling at the taper change.
+        assert!(mesh
+            .nodes()
+            .iter()
+            .any(|n| n.body == ContactBody::Coupling && (n.x - 400.5).abs() < 1e-9));
+    }
+
+    #[test]
+    fn guides_sit_on_rod_nodes_of_guided_rods() {
+        let tapers = [taper(90.0, 0.022)];
+        let guides = [GuideSpec {
+            from_md: 30.0,
+            to_md: 60.0,
+            per_rod: 2,
+            outer_diameter: 0.056,
+            length: 0.15,
+            wear_factor: 1e-15,
+        }];
+        let mesh = Mesh::build(&tapers, &guides, 0.062, 900.0, 0.5).unwrap();
+        let g: Vec<f64> = mesh
+            .nodes()
+            .iter()
+            .filter(|n| n.body == ContactBody::Guide)
+            .map(|n| n.x)
+            .collect();
+        // Rods 4..=6 (27-36, 36-45, 45-54 have centres 31.5, 40.5, 49.5; 54-63 has 58.5).
+        assert_eq!(g.len(), 8);
+        assert!(g.iter().all(|&x| x > 27.0 && x < 63.0));
+    }
+
+    #[test]
+    fn a_coupling_wider_than_the_tubing_is_an_error() {
+        let mut t = taper(90.0, 0.022);
+        t.coupling_diameter = 0.07;
+        assert!(matches!(
+            Mesh::build(&[t], &[], 0.062, 900.0, 0.5),
+            Err(TransverseError::NoClearance { .. })
+        ));
     }
 }
