@@ -118,7 +118,7 @@ def random_survey(rng):
         rate = 0.0 if rng.random() < 0.2 else rng.uniform(0, 10) / 30.0  # deg per m
         inc[i] = np.clip(inc[i - 1] + rng.uniform(-0.6, 1.0) * rate * steps[i - 1], 0.0, 120.0)
         azi[i] = azi[i - 1] + rng.uniform(-1.5, 1.5) * rate * steps[i - 1]
-    return md, np.round(inc, 6), np.round(azi % 360.0, 6)
+    return md, np.round(inc, 6), np.round(azi % 360.0, 6) % 360.0
 
 
 def test_random_surveys_match_wellpathpy(rodwear_bin, tmp_path):
