@@ -551,6 +551,18 @@ const SEED_TABLE3: [(f64, &str, u8, f64, f64, f64, f64); 12] = [
     (9.0, "rod", 3, 5.49, 375.0, 69.61, 16.67),
 ];
 
+/// The seed's time axis starts at the bottom of the stroke: its 9 s snapshot is in the
+/// downstroke with the bottom of the string in compression, its largest contact force at
+/// 0.8 s comes as the load is picked up at the start of the upstroke. Ours starts at the top
+/// of the stroke (eq. 22), so seed time = our time - period / 2 (mod period).
+fn seed_time(ours: f64, period: f64) -> f64 {
+    (ours - 0.5 * period).rem_euclid(period)
+}
+
+fn our_time(seed: f64, period: f64) -> f64 {
+    (seed + 0.5 * period).rem_euclid(period)
+}
+
 fn opt(v: f64, digits: usize) -> String {
     if v.is_finite() {
         format!("{v:.digits$}")
@@ -590,8 +602,9 @@ fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> 
     let _ = writeln!(s, "Run: {} transverse nodes ({} couplings, {} rods), time step {:.3e} s (RK4 stability limit), period {:.2} s, {} cycles from rest on the axis, statistics from the last cycle; contact rule `{}`.\n",
         r0.nodes.len(), r0.coupling_side_loads.len(), r0.rod_side_loads.len(), r0.time_step_s, r0.period_s, r0.cycles,
         match r0.contact_rule { ContactForceRule::Physical => "physical", ContactForceRule::Paper => "paper" });
+    let _ = writeln!(s, "Time axes: ours starts at the top of the stroke (eq. 22: downstroke first). The seed's starts at the bottom: its 9 s snapshot has the bottom of the string in compression, which happens on the downstroke, and its largest force at 0.8 s comes as the fluid load is picked up at the start of the upstroke. So seed time = our time - {:.1} s (mod the period); our snapshots at {:.1} s and {:.1} s stand for the seed's 3 s and 9 s, and times below are given in the seed's convention.\n", 0.5 * r0.period_s, our_time(3.0, r0.period_s), our_time(9.0, r0.period_s));
     let _ = writeln!(s, "## Table 1: contact force over one cycle, all nodes\n");
-    let _ = writeln!(s, "| model | mean N/m (seed) | mean N/m (ours) | max N/m (seed) | max N/m (ours) | at m (seed) | at m (ours) | node | time s (seed) | time s (ours) | std of diff. vs model 1 N/m (seed) | (ours) |");
+    let _ = writeln!(s, "| model | mean N/m (seed) | mean N/m (ours) | max N/m (seed) | max N/m (ours) | at m (seed) | at m (ours) | node | time s (seed) | time s (ours, seed axis) | std of diff. vs model 1 N/m (seed) | (ours) |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in results {
         let m = r.model.number() as usize;
@@ -609,7 +622,7 @@ fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> 
         let _ = writeln!(
             s,
             "| {m} | {:.2} | {:.2} | {:.1} | {:.1} | {:.0} | {:.1} | {} | {:.3} | {:.3} | {seed_std} | {our_std} |",
-            seed.0, t.mean_force_n_per_m, seed.3, t.max_force_n_per_m, seed.1, t.max_x_m, t.max_body.as_str(), seed.2, t.max_time_s
+            seed.0, t.mean_force_n_per_m, seed.3, t.max_force_n_per_m, seed.1, t.max_x_m, t.max_body.as_str(), seed.2, seed_time(t.max_time_s, r.period_s)
         );
     }
     let _ = writeln!(s, "\n## Table 3: contact force at 3 s and 9 s by node type\n");
@@ -620,10 +633,11 @@ fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> 
         let Some(r) = results.iter().find(|r| r.model.number() == m) else {
             continue;
         };
+        let t_ours = our_time(t, r.period_s);
         let ours = r
             .snapshot_tables
             .iter()
-            .find(|st| (st.time_s - t).abs() < 1e-9 && st.node_type == ty);
+            .find(|st| (st.time_s - t_ours).abs() < 1e-6 && st.node_type == ty);
         let our_sd = c
             .differences
             .iter()
@@ -631,7 +645,7 @@ fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> 
             .and_then(|d| {
                 d.snapshot_std
                     .iter()
-                    .find(|(tt, tyy, _)| (tt - t).abs() < 1e-9 && tyy == ty)
+                    .find(|(tt, tyy, _)| (tt - t_ours).abs() < 1e-6 && tyy == ty)
                     .map(|x| x.2)
             })
             .unwrap_or(f64::NAN);
@@ -665,7 +679,7 @@ fn findings(results: &[RunResult]) -> String {
     let get = |m: u8| results.iter().find(|r| r.model.number() == m);
     if let Some(r1) = get(1) {
         let t = &r1.cycle_table;
-        let _ = writeln!(s, "- Largest contact force (model 1): {:.1} N/m at {:.1} m ({}) at {:.3} s into the cycle. The seed: in the first deviation section (near 400 m), around 0.8 s.", t.max_force_n_per_m, t.max_x_m, t.max_body.as_str(), t.max_time_s);
+        let _ = writeln!(s, "- Largest contact force (model 1): {:.1} N/m at {:.1} m ({}) at {:.3} s on the seed's time axis ({:.3} s on ours). The seed: in the first deviation section (near 400 m), around 0.8 s.", t.max_force_n_per_m, t.max_x_m, t.max_body.as_str(), seed_time(t.max_time_s, r1.period_s), t.max_time_s);
         let (mut cm, mut cn, mut rm, mut rn) = (0.0, 0, 0.0, 0);
         for n in &r1.node_stats {
             match n.body {
@@ -683,31 +697,49 @@ fn findings(results: &[RunResult]) -> String {
         let cm = cm / cn.max(1) as f64;
         let rm = rm / rn.max(1) as f64;
         let _ = writeln!(s, "- Couplings against rod bodies (model 1, cycle mean per node): couplings {cm:.2} N/m, rod-body nodes {rm:.3} N/m, ratio {:.0}. The seed: couplings carry far more (Table 3).", cm / rm.max(1e-12));
-        // Compressed bottom section on the downstroke: vibration (distance spread) there.
+        // Vibration: the time standard deviation of each node's distance from the axis over
+        // each half of the cycle, averaged over the bottom 15 % and over the rest.
         let period = r1.period_s;
-        let nx = r1.contact_map.x_m.len();
-        let nt = r1.contact_map.times_s.len();
-        let bottom: Vec<usize> = (0..nx)
-            .filter(|&i| r1.contact_map.x_m[i] > 0.85 * r1.contact_map.x_m[nx - 1])
-            .collect();
-        let mut up = (0.0, 0usize);
-        let mut down = (0.0, 0usize);
-        for k in 0..nt {
-            let t = r1.contact_map.times_s[k];
-            let mean: f64 = bottom
-                .iter()
-                .map(|&i| r1.contact_map.force_n_per_m[k * nx + i] as f64)
-                .sum::<f64>()
-                / bottom.len().max(1) as f64;
-            if t < 0.5 * period {
-                down.0 += mean;
-                down.1 += 1;
-            } else {
-                up.0 += mean;
-                up.1 += 1;
+        let map = &r1.contact_map;
+        let nx = map.x_m.len();
+        let nt = map.times_s.len();
+        let x_end = map.x_m.last().copied().unwrap_or(0.0);
+        let vib = |lo: f64, hi: f64, first_half: bool| -> f64 {
+            let ks: Vec<usize> = (0..nt)
+                .filter(|&k| (map.times_s[k] < 0.5 * period) == first_half)
+                .collect();
+            let nodes: Vec<usize> = (0..nx)
+                .filter(|&i| map.x_m[i] > lo && map.x_m[i] <= hi)
+                .collect();
+            let mut acc = 0.0;
+            for &i in &nodes {
+                let v: Vec<f64> = ks.iter().map(|&k| map.distance_m[k * nx + i] as f64).collect();
+                let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+                acc += (v.iter().map(|d| (d - m) * (d - m)).sum::<f64>() / v.len().max(1) as f64).sqrt();
             }
+            1e3 * acc / nodes.len().max(1) as f64
+        };
+        let (bd, bu) = (vib(0.85 * x_end, x_end, true), vib(0.85 * x_end, x_end, false));
+        let (rd, ru) = (vib(0.0, 0.85 * x_end, true), vib(0.0, 0.85 * x_end, false));
+        let _ = writeln!(s, "- Vibration (model 1; time standard deviation of each node's distance from the axis, averaged over nodes): bottom 15 % of the string {bd:.3} mm on the downstroke (bottom in compression, effective force down to the pump's friction) vs {bu:.3} mm on the upstroke; rest of the string {rd:.3} mm vs {ru:.3} mm. The seed: strongest vibration in the compressed bottom section during the downstroke (its 9 s).");
+    }
+    if let Some(r1) = get(1) {
+        let l = &r1.longitudinal;
+        let compressed: Vec<usize> = (0..l.x_m.len())
+            .filter(|&i| l.min_effective_force_n[i] < 0.0)
+            .collect();
+        let min_f = l.min_effective_force_n.iter().copied().fold(f64::INFINITY, f64::min);
+        if let Some(&first) = compressed.first() {
+            let ei = r1.nodes.last().map(|n| n.bending_stiffness).unwrap_or(0.0);
+            let span = r1
+                .coupling_side_loads
+                .windows(2)
+                .map(|w| w[1].x_m - w[0].x_m)
+                .next()
+                .unwrap_or(9.0);
+            let euler = 4.0 * std::f64::consts::PI.powi(2) * ei / (span * span);
+            let _ = writeln!(s, "- Compression in our reconstruction: the effective force goes negative below {:.0} m at some time of the cycle, down to {:.0} N at the pump (its friction), against {:.0} N, the Euler load of one {span:.0} m rod span clamped at its couplings. The seed's Fig. 4(c) shows a longer, deeper compressed section; where our bottom section does not vibrate more on the downstroke, this is why: our compression is too weak to buckle the spans between couplings.", l.x_m[first], min_f, euler);
         }
-        let _ = writeln!(s, "- Bottom 15 % of the string (model 1), mean contact force per node: {:.2} N/m in the first half of the cycle (downstroke from the top of the stroke), {:.2} N/m in the second half (upstroke). The seed: strongest vibration in the compressed bottom section during the downstroke (about 9 s in its time axis).", down.0 / down.1.max(1) as f64, up.0 / up.1.max(1) as f64);
     }
     if let (Some(r1), Some(r3)) = (get(1), get(3)) {
         let _ = writeln!(s, "- Model 3 against model 1: max {:.1} vs {:.1} N/m (ratio {:.2}), means {:.2} vs {:.2} N/m. The seed: model 3's max well below model 1's (536 vs 1361), means close (14.76 vs 14.91).",
