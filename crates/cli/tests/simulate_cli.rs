@@ -1,0 +1,88 @@
+//! `rodwear simulate` end to end: outputs, determinism, bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn well(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../wells")
+        .join(name)
+}
+
+fn simulate(args: &[&str], out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .arg("simulate")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn nodes_csv_is_byte_identical_on_repeated_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = well("s-shaped");
+    let args = [w.to_str().unwrap(), "--cycles", "1", "--snapshot", "2", "--monitor", "300"];
+    let a = simulate(&args, &dir.path().join("a"));
+    let b = simulate(&args, &dir.path().join("b"));
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    assert!(b.status.success());
+    let na = std::fs::read(dir.path().join("a/nodes.csv")).unwrap();
+    let nb = std::fs::read(dir.path().join("b/nodes.csv")).unwrap();
+    assert_eq!(na, nb);
+    let text = String::from_utf8(na).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("node,md_m,kind,mean_contact_force_n_per_m,max_contact_force_n_per_m,time_of_max_s,contact_fraction,contact_work_j_per_cycle"));
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    for f in [
+        "summary.json",
+        "couplings.csv",
+        "rods.csv",
+        "snapshot_2s.csv",
+        "monitor_300m.csv",
+        "contact_force.svg",
+        "contact_map.svg",
+    ] {
+        assert!(dir.path().join("a").join(f).exists(), "{f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("a/summary.json")).unwrap()).unwrap();
+    let t1 = &summary["models"][0]["table1"];
+    assert!(t1["mean_force_n_per_m"].as_f64().unwrap() >= 0.0);
+    assert!(t1["max_force_n_per_m"].as_f64().unwrap() >= t1["mean_force_n_per_m"].as_f64().unwrap());
+}
+
+#[test]
+fn model_all_writes_every_model_and_the_comparison() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = well("s-shaped");
+    let out = dir.path().join("all");
+    let o = simulate(&[w.to_str().unwrap(), "--model", "all", "--cycles", "1", "--snapshot", "3"], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for m in 1..=3 {
+        assert!(out.join(format!("nodes_model{m}.csv")).exists());
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["models"].as_array().unwrap().len(), 3);
+    assert_eq!(summary["comparison"]["differences"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = well("s-shaped");
+    let out = dir.path().join("bad");
+    for args in [
+        vec![w.to_str().unwrap(), "--model", "7"],
+        vec![w.to_str().unwrap(), "--cycles", "0"],
+        vec![w.to_str().unwrap(), "--snapshot", "99"],
+        vec!["/nonexistent/well"],
+    ] {
+        let o = simulate(&args, &out);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).starts_with("error: "));
+        assert!(!out.join("nodes.csv").exists());
+    }
+}
