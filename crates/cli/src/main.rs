@@ -4,7 +4,6 @@ mod cmd;
 mod error;
 mod output;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
