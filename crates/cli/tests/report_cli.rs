@@ -68,7 +68,11 @@ fn report(well: &Path, extra: &[&str]) -> (i32, String, tempfile::TempDir) {
         .args(extra)
         .output()
         .unwrap();
-    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), out)
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        out,
+    )
 }
 
 fn assert_input_error(key: &str, value: &str, words: &str) {
@@ -77,10 +81,20 @@ fn assert_input_error(key: &str, value: &str, words: &str) {
     assert_eq!(code, 2, "{key} = {value}: exit {code}, stderr: {err}");
     let line = err.lines().find(|l| l.starts_with("error:")).unwrap_or("");
     assert!(line.contains("well.toml:"), "no file:line in {err:?}");
-    assert!(line.contains(&format!("wear.{key}")), "no field wear.{key} in {err:?}");
+    assert!(
+        line.contains(&format!("wear.{key}")),
+        "no field wear.{key} in {err:?}"
+    );
     assert!(line.contains(words), "{err:?} does not say {words:?}");
-    assert_eq!(err.lines().filter(|l| l.starts_with("error:")).count(), 1, "{err}");
-    assert!(std::fs::read_dir(out.path()).unwrap().next().is_none(), "output written on bad input");
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error:")).count(),
+        1,
+        "{err}"
+    );
+    assert!(
+        std::fs::read_dir(out.path()).unwrap().next().is_none(),
+        "output written on bad input"
+    );
 }
 
 #[test]
@@ -142,7 +156,9 @@ fn tagged_numbers(html: &str) -> Vec<(String, String)> {
         let Some(end) = rest.find('"') else { break };
         let key = rest[..end].to_string();
         let Some(gt) = rest.find('>') else { break };
-        let Some(lt) = rest[gt..].find('<') else { break };
+        let Some(lt) = rest[gt..].find('<') else {
+            break;
+        };
         out.push((key, rest[gt + 1..gt + lt].to_string()));
     }
     out
@@ -171,7 +187,10 @@ fn paper_example_report_numbers_equal_summary_json() {
             .and_then(|v| v.as_f64())
             .unwrap_or_else(|| panic!("{key} in the HTML is not a number in summary.json"));
         let shown: f64 = text.parse().unwrap_or_else(|_| panic!("{key}: {text:?}"));
-        assert!(shown.to_bits() == stored.to_bits(), "{key}: HTML {shown} vs JSON {stored}");
+        assert!(
+            shown.to_bits() == stored.to_bits(),
+            "{key}: HTML {shown} vs JSON {stored}"
+        );
     }
 }
 
@@ -184,10 +203,19 @@ fn paper_example_critical_depth_is_in_a_deviation_section_with_a_life_and_its_in
     let md = json["critical_md_m"].as_f64().unwrap();
     let n = json["critical_deviation_section"].as_u64().unwrap() as usize;
     let sec = &json["deviation_sections"][n - 1];
-    let (a, b) = (sec["from_md_m"].as_f64().unwrap(), sec["to_md_m"].as_f64().unwrap());
-    assert!(md >= a && md <= b, "critical md {md} outside section {n} ({a}-{b})");
+    let (a, b) = (
+        sec["from_md_m"].as_f64().unwrap(),
+        sec["to_md_m"].as_f64().unwrap(),
+    );
+    assert!(
+        md >= a && md <= b,
+        "critical md {md} outside section {n} ({a}-{b})"
+    );
     // The seed's deviation sections are near 400 m and 1100 m.
-    assert!((300.0..=500.0).contains(&md) || (1000.0..=1200.0).contains(&md), "{md}");
+    assert!(
+        (300.0..=500.0).contains(&md) || (1000.0..=1200.0).contains(&md),
+        "{md}"
+    );
     let html = std::fs::read_to_string(example("report.html")).unwrap();
     assert!(html.contains("Tubing wear life: <span class=\"v\" data-key=\"tubing_life_years\">"));
     assert!(html.contains("Inputs that drive the life"));
@@ -198,7 +226,10 @@ fn paper_example_critical_depth_is_in_a_deviation_section_with_a_life_and_its_in
         "inputs.stroke_m",
         "max_side_load_per_coupling_n",
     ] {
-        assert!(html.contains(&format!("data-key=\"{key}\"")), "{key} not shown");
+        assert!(
+            html.contains(&format!("data-key=\"{key}\"")),
+            "{key} not shown"
+        );
     }
 }
 
@@ -207,10 +238,20 @@ fn paper_example_guides_lower_the_wear_at_the_critical_depth() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(example("summary.json")).unwrap()).unwrap();
     let g = &json["with_guides"];
-    assert!(g.is_object(), "no guide comparison in the paper-example report");
-    let without = g["wear_area_at_critical_without_mm2_per_year"].as_f64().unwrap();
-    let with = g["wear_area_at_critical_with_mm2_per_year"].as_f64().unwrap();
-    assert!(with < without, "guides did not lower the wear: {with} vs {without}");
+    assert!(
+        g.is_object(),
+        "no guide comparison in the paper-example report"
+    );
+    let without = g["wear_area_at_critical_without_mm2_per_year"]
+        .as_f64()
+        .unwrap();
+    let with = g["wear_area_at_critical_with_mm2_per_year"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        with < without,
+        "guides did not lower the wear: {with} vs {without}"
+    );
     let pct = g["wear_reduction_at_critical_percent"].as_f64().unwrap();
     assert!((pct - 100.0 * (1.0 - with / without)).abs() < 0.01 * pct.abs().max(1.0));
 }
@@ -227,5 +268,102 @@ fn paper_example_report_renders_in_headless_chromium() {
     let errors = chromium::page_errors(&log);
     assert!(errors.is_empty(), "page errors: {errors:?}");
     let (_, _, inked, dark) = chromium::ink(&png);
-    assert!(inked > 0.02 && dark > 0.002, "blank screenshot: {inked} {dark}");
+    assert!(
+        inked > 0.02 && dark > 0.002,
+        "blank screenshot: {inked} {dark}"
+    );
+}
+
+// ---- A real run, end to end (s-shaped: 3.8 m nodes, a fraction of a second). ----
+
+#[test]
+fn two_wells_give_one_folder_each_with_consistent_files_and_progress() {
+    let wells = [repo().join("wells/s-shaped"), repo().join("wells/vertical")];
+    let out = tempfile::tempdir().unwrap();
+    let run = || {
+        Command::new(bin())
+            .arg("report")
+            .args(&wells)
+            .arg("--out")
+            .arg(out.path())
+            .args(["--cycles", "2"])
+            .output()
+            .unwrap()
+    };
+    let o = run();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    // Progress per well and per phase on stderr.
+    for phase in [
+        "[1/2] s-shaped: longitudinal",
+        "[1/2] s-shaped: transverse",
+        "[2/2] vertical: transverse",
+    ] {
+        assert!(err.contains(phase), "no progress line {phase:?} in {err}");
+    }
+    let mut first = Vec::new();
+    for name in ["s-shaped", "vertical"] {
+        let dir = out.path().join(name);
+        for f in [
+            "report.html",
+            "summary.json",
+            "wear_by_depth.csv",
+            "couplings.csv",
+            "critical_depths.csv",
+            "guides.csv",
+        ] {
+            let bytes = std::fs::read(dir.join(f)).unwrap_or_else(|_| panic!("{name}/{f} missing"));
+            first.push(bytes);
+        }
+        let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["well"], name);
+        assert_eq!(json["inputs"]["simulated_cycles"], 2);
+        for (key, text) in tagged_numbers(&html) {
+            let stored = lookup(&json, &key).and_then(|v| v.as_f64()).unwrap();
+            assert!(
+                text.parse::<f64>().unwrap().to_bits() == stored.to_bits(),
+                "{name}: {key}"
+            );
+        }
+    }
+    // No staging folders left, and the same input gives the same bytes.
+    let left: Vec<_> = std::fs::read_dir(out.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+    assert!(run().status.success());
+    let mut second = Vec::new();
+    for name in ["s-shaped", "vertical"] {
+        for f in [
+            "report.html",
+            "summary.json",
+            "wear_by_depth.csv",
+            "couplings.csv",
+            "critical_depths.csv",
+            "guides.csv",
+        ] {
+            second.push(std::fs::read(out.path().join(name).join(f)).unwrap());
+        }
+    }
+    assert!(first == second, "a second run gave different bytes");
+}
+
+#[test]
+fn a_bad_second_well_writes_nothing_for_the_first() {
+    let bad = well_with("runtime_fraction", "1.5");
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(bin())
+        .arg("report")
+        .arg(repo().join("wells/s-shaped"))
+        .arg(bad.path())
+        .arg("--out")
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(std::fs::read_dir(out.path()).unwrap().next().is_none());
 }

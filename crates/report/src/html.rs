@@ -14,6 +14,8 @@ use crate::summary::Summary;
 const LIFE_PLOT_CAP: f64 = 100.0;
 /// Largest number of points of one depth series in a plot (max-pooled beyond that).
 const MAX_POINTS: usize = 1200;
+/// Points of the wall-loss profiles (deepest groove per run of bins).
+const WALL_POINTS: usize = 300;
 
 /// A number as people read it, in the shortest form that parses back to the same f64:
 /// plain decimals between 1e-3 and 1e7, exponent notation (`2e-10`) outside.
@@ -133,7 +135,7 @@ h1{margin-bottom:0}h2{border-bottom:2px solid #ccc;padding-bottom:4px;margin-top
 table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\
 th{background:#eee}td.l,th.l{text-align:left}.headline{background:#fff4e0;border:1px solid #e0a040;padding:12px 16px;font-size:1.1em}\
 .good{background:#e8f6e8;border:1px solid #6a6;padding:10px 16px}figure{margin:12px 0}figcaption{font-size:.9em;color:#555}\
-.grid{display:flex;flex-wrap:wrap;gap:8px}.small{font-size:.9em;color:#444}";
+.grid{display:flex;flex-wrap:wrap;gap:8px}.grid figure{flex:0 0 540px}.small{font-size:.9em;color:#444}";
 
 /// Render the report.
 pub fn render(input: &ReportInput, s: &Summary) -> String {
@@ -176,7 +178,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
             let _ = write!(
                 o,
                 "<b>Tubing wear life: {} years.</b> The tubing first reaches the allowed wall loss (fraction {} of the wall: {} mm of {} mm) at <b>MD {} m</b> (TVD {} m, inclination {}&deg;, dogleg severity {} &deg;/30 m), {}, on the side {}&deg; from the high side, cut by the {}s. \
-                 After {} year(s) the groove there is {} mm deep ({} % of the wall); Barlow burst pressure falls from {} MPa (new) to {} MPa, and to {} MPa at end of life.",
+                 After {} year(s) the groove there is {} mm deep ({} % of the wall{}); Barlow burst pressure falls from {} MPa (new) to {} MPa, and to {} MPa at end of life.",
                 vo("tubing_life_years", s.tubing_life_years),
                 v("inputs.allowed_wall_loss", s.inputs.allowed_wall_loss),
                 v("inputs.allowed_depth_mm", s.inputs.allowed_depth_mm),
@@ -191,6 +193,11 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
                 v("year", year),
                 vo("wall_loss_after_year_mm", s.wall_loss_after_year_mm),
                 vo("wall_loss_after_year_percent", s.wall_loss_after_year_percent),
+                if s.wall_loss_after_year_percent.is_some_and(|p| p >= 100.0) {
+                    ": the tubing is worn through before then"
+                } else {
+                    ""
+                },
                 v("burst_pressure_new_mpa", s.burst_pressure_new_mpa),
                 vo("burst_pressure_after_year_mpa", s.burst_pressure_after_year_mpa),
                 v("burst_pressure_end_of_life_mpa", s.burst_pressure_end_of_life_mpa),
@@ -364,7 +371,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         .line("surface", thin(&surf, MAX_POINTS))
         .size(520.0, 380.0)
         .to_svg(),
-        "Polished-rod load against position over the simulated cycles.",
+        "Polished-rod load against position over one periodic cycle of the longitudinal model.",
     );
     figure(
         &mut o,
@@ -429,7 +436,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     // Contact map.
     section(&mut o, "contactmap", "Contact force over depth and time");
     let m = &input.run.contact_map;
-    let (mx, my, mv) = pool_map(&m.time, &m.x, &m.force_per_length, 120, 110);
+    let (mx, my, mv) = pool_map(&m.time, &m.x, &m.force_per_length, 80, 60);
     if !mx.is_empty() {
         figure(
             &mut o,
@@ -437,7 +444,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
                 .invert_y()
                 .size(760.0, 520.0)
                 .to_svg(),
-            "Contact force per length of every node over the simulated cycles (block maxima of the samples).",
+            "Contact force per length of every node over the recorded (last) cycle, block maxima of the samples.",
         );
     } else {
         o.push_str("<p>No contact-force history recorded.</p>");
@@ -448,7 +455,10 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     section(
         &mut o,
         "wallloss",
-        &format!("Tubing wall loss after {year} year(s)"),
+        &format!(
+            "Tubing wall loss after {year} operating year{}",
+            if (year - 1.0).abs() < 1e-12 { "" } else { "s" }
+        ),
     );
     let depth_pts: Vec<(f64, f64)> = wear
         .bins
@@ -460,7 +470,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         "Groove depth (mm)",
         "Measured depth (m)",
     )
-    .line("as given", pool_max_x(&depth_pts, MAX_POINTS))
+    .line("as given", pool_max_x(&depth_pts, WALL_POINTS))
     .vline(wear.allowed_depth * 1e3, "allowed")
     .invert_y()
     .size(720.0, 560.0);
@@ -471,14 +481,20 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
             .iter()
             .map(|b| (1e3 * b.depth_after(year, g.wear.bore_radius), b.md))
             .collect();
-        wall_plot = wall_plot.line("with recommended guides", pool_max_x(&gp, MAX_POINTS));
+        wall_plot = wall_plot.line("with recommended guides", pool_max_x(&gp, WALL_POINTS));
     }
-    figure(&mut o, &wall_plot.to_svg(), "Depth of the deepest groove of each 0.5 m of tubing (exact crescent of the body that cut it), clearance kept fixed.");
+    figure(&mut o, &wall_plot.to_svg(), &format!("Deepest groove within each {:.1} m of tubing (exact crescent of the body that cut it), clearance kept fixed.", wear.grid.bin_length * (wear.bins.len().div_ceil(WALL_POINTS)) as f64));
     // Wear around the hole.
     let g = wear.grid;
     if g.bins > 0 && g.sectors > 0 && wear.cell_area_per_year.len() == g.bins * g.sectors {
+        // Rows from the first to the last bin with at least 1 % of the largest wear rate.
+        let top = wear
+            .bins
+            .iter()
+            .map(|b| b.area_per_year)
+            .fold(0.0, f64::max);
         let worn: Vec<usize> = (0..g.bins)
-            .filter(|&k| wear.bins[k].area_per_year > 0.0)
+            .filter(|&k| top > 0.0 && wear.bins[k].area_per_year >= 0.01 * top)
             .collect();
         if let (Some(&first), Some(&last)) = (worn.first(), worn.last()) {
             let ang: Vec<f64> = (0..g.sectors)
@@ -493,7 +509,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
                     values.push(wear.cell_area_per_year[k * g.sectors + j] * 1e6);
                 }
             }
-            let (ax, ay, av) = pool_map(&ang, &md, &values, g.sectors, 150);
+            let (ax, ay, av) = pool_map(&ang, &md, &values, 18, 60);
             figure(
                 &mut o,
                 &Heatmap::new(
@@ -508,7 +524,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
                 .invert_y()
                 .size(760.0, 520.0)
                 .to_svg(),
-                "Groove area growth per year by MD and side of the hole (180 deg = low side), block maxima.",
+                "Groove area growth per year by MD and side of the hole (0 deg = high side, 180 deg = low side), block maxima over 20 deg and the MD range where wear exceeds 1 % of its maximum.",
             );
         }
     }
@@ -604,6 +620,14 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
                 vo("with_guides.tubing_life_years", w.tubing_life_years),
                 vo("with_guides.critical_md_m", w.critical_md_m),
             );
+            let outside = w.critical_md_m.is_some_and(|md| {
+                !s.recommended_guides
+                    .iter()
+                    .any(|g| md >= g.from_md_m - s.inputs.stroke_m && md <= g.to_md_m)
+            });
+            if outside {
+                o.push_str("<p>With guides the critical depth moves outside the guided intervals, to couplings whose side load is below the threshold: a lower <code>--guide-threshold</code> extends the guides over them.</p>");
+            }
         }
         None if !s.recommended_guides.is_empty() => {
             o.push_str("<p>The comparison run with guides was not made.</p>");

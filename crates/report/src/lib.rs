@@ -63,13 +63,13 @@ pub fn build(input: &ReportInput) -> Result<ReportFiles, serde_json::Error> {
 
 fn num(x: f64) -> String {
     if x.is_finite() {
-        format!("{}", summary::sig(x, 8))
+        html::show(summary::sig(x, 8))
     } else {
         String::new()
     }
 }
 
-/// Wear per 0.5 m of tubing (only bins that wear, plus their neighbours implied).
+/// Wear per MD bin of tubing (every bin).
 fn wear_by_depth_csv(input: &ReportInput) -> String {
     let w = &input.run.wear;
     let year = input.options.year;
@@ -142,10 +142,10 @@ fn critical_csv(s: &Summary) -> String {
             o,
             "{},{},{},{},{},{}",
             e.rank,
-            e.md_m,
-            e.life_years,
-            e.wall_loss_mm,
-            e.angle_from_high_side_deg,
+            html::show(e.md_m),
+            html::show(e.life_years),
+            html::show(e.wall_loss_mm),
+            html::show(e.angle_from_high_side_deg),
             e.in_deviation_section
                 .map_or_else(String::new, |n| n.to_string())
         );
@@ -161,14 +161,14 @@ fn guides_csv(s: &Summary) -> String {
         let _ = writeln!(
             o,
             "{},{},{},{},{},{},{},{}",
-            g.from_md_m,
-            g.to_md_m,
+            html::show(g.from_md_m),
+            html::show(g.to_md_m),
             g.couplings_above_threshold,
-            g.max_side_load_n,
+            html::show(g.max_side_load_n),
             g.per_rod,
-            g.guide_od_mm,
-            g.guide_length_m,
-            g.guide_wear_factor_per_psi
+            html::show(g.guide_od_mm),
+            html::show(g.guide_length_m),
+            html::show(g.guide_wear_factor_per_psi)
         );
     }
     o

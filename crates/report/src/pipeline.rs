@@ -183,7 +183,7 @@ fn run_view(run: RunResult) -> Result<RunView, ReportError> {
                 .unwrap_or(f64::NAN),
         })
         .collect();
-    let (time, x, force_per_length) = run.contact_map.downsample(120, 110);
+    let (time, x, force_per_length) = run.contact_map.downsample(80, 60);
     let wear = run
         .wear
         .ok_or_else(|| ReportError::NoWear(run.well_name.clone()))?;

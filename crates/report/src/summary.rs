@@ -29,6 +29,16 @@ fn r(x: f64) -> f64 {
     sig(x, 5)
 }
 
+/// Angles to 0.1 degree, in [0, 360).
+fn deg(rad: f64) -> f64 {
+    let d = (rad.to_degrees() * 10.0).round() / 10.0;
+    if d >= 360.0 {
+        d - 360.0
+    } else {
+        d
+    }
+}
+
 /// A deviation section: a contiguous MD interval with dogleg severity >= 1 deg/30 m (gaps under
 /// 30 m are bridged).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -226,7 +236,7 @@ pub fn summarize(input: &ReportInput) -> Summary {
             md_m: r(b.md),
             life_years: r(b.life_years.unwrap_or(f64::INFINITY)),
             wall_loss_mm: r(1e3 * b.depth_after(year, wear.bore_radius)),
-            angle_from_high_side_deg: r(b.angle_from_high_side.to_degrees()),
+            angle_from_high_side_deg: deg(b.angle_from_high_side),
             in_deviation_section: section_of(&sections, b.md),
         })
         .collect();
@@ -284,7 +294,7 @@ pub fn summarize(input: &ReportInput) -> Summary {
         critical_tvd_m: crit_row.map(|t| r(t.tvd)),
         critical_inclination_deg: crit_row.map(|t| r(t.inclination.to_degrees())),
         critical_dls_deg_per_30m: crit_row.map(|t| r(t.dls.to_degrees() * 30.0)),
-        critical_angle_from_high_side_deg: crit.map(|c| r(c.angle_from_high_side.to_degrees())),
+        critical_angle_from_high_side_deg: crit.map(|c| deg(c.angle_from_high_side)),
         critical_body: crit
             .and_then(|c| body_of(wear, c.groove_radius))
             .map(|b| b.as_str().to_string()),
