@@ -20,7 +20,7 @@ pub enum ReportError {
     Sim {
         well: String,
         phase: &'static str,
-        source: SimError,
+        source: Box<SimError>,
     },
     /// A report option is out of range (exit status 2).
     #[error("{0}")]
@@ -147,7 +147,7 @@ fn simulate(
         } else {
             "simulation"
         },
-        source,
+        source: Box::new(source),
     })
 }
 
