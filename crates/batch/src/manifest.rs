@@ -202,7 +202,8 @@ impl Manifest {
     /// against `base`.
     pub fn parse_toml(text: &str, path: &Path, base: &Path) -> Result<Manifest, InputError> {
         let doc = toml_edit::ImDocument::parse(text).map_err(|e| {
-            let mut err = InputError::new(path, e.message().trim().to_string());
+            let message = e.message().trim().replace('\n', "; ");
+            let mut err = InputError::new(path, message);
             if let Some(span) = e.span() {
                 err = err.at_line(line_of(text, span.start));
             }
@@ -664,8 +665,13 @@ fn flatten(
                 Node::Table(_) => toml::Value::Table(toml::Table::new()),
                 other => node_to_value(other),
             };
+            // Quoted keys may hold the dotted path themselves (`"transverse.model" = 3`,
+            // `"rods[1].diameter" = ...`): well.toml has no keys with dots or brackets.
+            let joined = prefix.join(".");
+            let key = KeyPath::parse(&joined)
+                .map_err(|err| err_at(path, e.line, &joined, &err.to_string()))?;
             out.push(Override {
-                key: KeyPath::from_segments(prefix),
+                key,
                 value,
                 line: e.line,
             });
@@ -935,6 +941,11 @@ unit.speed = ["6 spm", "8 spm"]
         assert_eq!(get("transverse.model").as_deref(), Some("1"));
         assert_eq!(get("unit.speed").as_deref(), Some("8 spm"));
         assert_eq!(m.varying, vec!["transverse.model", "unit.speed"]);
+        // The quoted key is split like the dotted one.
+        assert_eq!(
+            r.overrides[2].key,
+            KeyPath::from_segments(&["transverse", "model"])
+        );
         // Every combination once.
         let mut seen = std::collections::BTreeSet::new();
         for r in &m.runs {

@@ -119,6 +119,16 @@ impl Runner for SimRunner {
         Ok(())
     }
     fn prepare(&self, spec: &RunSpec) -> Result<Prepared<Well>, RunError> {
+        if !spec.well.exists() {
+            return Err(RunError::Input(InputError::new(
+                &spec.well,
+                format!(
+                    "no such well folder or well.toml (named by {}:{})",
+                    spec.manifest.display(),
+                    spec.line
+                ),
+            )));
+        }
         let toml_path = well_toml(&spec.well);
         let original = match fs::read_to_string(&toml_path) {
             Ok(t) => t,

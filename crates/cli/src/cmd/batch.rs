@@ -7,7 +7,7 @@
 //!
 //! Exit status: 0 when every run is ok (or reused), 2 for a bad manifest or bad usage
 //! (nothing is run), 1 when some runs failed (the others are finished and batch.csv names the
-//! failures) or the output folder cannot be written.
+//! failures; `--allow-failures` makes this 0) or the output folder cannot be written.
 
 use std::path::PathBuf;
 
@@ -36,6 +36,10 @@ pub struct Args {
     /// Recompute runs whose inputs are unchanged and outputs complete (default: reuse them).
     #[arg(long)]
     pub force: bool,
+    /// Exit 0 even when some runs failed (they are in batch.csv), for schedulers that would
+    /// otherwise retry the whole task.
+    #[arg(long)]
+    pub allow_failures: bool,
     /// Output folder: batch.csv, batch.json and runs/<run id>/.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -106,7 +110,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     eprint!("{}", summary_table(&outcome.records, outcome.wall_time_s));
     eprintln!("wrote {}", args.out.join("batch.csv").display());
     let failed = outcome.count(RunStatus::Failed);
-    if failed > 0 {
+    if failed > 0 && !args.allow_failures {
         return Err(CliError::Failed(format!(
             "{failed} of {} runs failed (the others finished; see {})",
             outcome.records.len(),

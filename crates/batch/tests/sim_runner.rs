@@ -1,0 +1,97 @@
+//! The real runner: overrides go through the well parser (units, validation), results are
+//! deterministic, and errors point at what the user wrote.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+
+use rodwear_batch::{Manifest, RunError, Runner, SimRunner};
+
+fn well() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/wells/short-build")
+}
+
+fn manifest(runs: &str) -> Manifest {
+    let text = format!("cycles = 1\n{runs}");
+    Manifest::parse_toml(&text, Path::new("m.toml"), &well()).unwrap()
+}
+
+fn metrics(m: &Manifest, i: usize) -> rodwear_batch::RunMetrics {
+    let r = SimRunner::new();
+    let p = r.prepare(&m.runs[i]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    r.execute(&m.runs[i], p.payload, dir.path()).unwrap()
+}
+
+#[test]
+fn an_override_equal_to_the_wells_value_in_any_unit_changes_nothing() {
+    // The well says stroke = "2 m"; "2000 mm" and "78.74015748031496 in" are the same length
+    // to the parser. Speed "12 spm" = "0.2 Hz".
+    let m = manifest(
+        "[[run]]\nwell = \".\"\n\
+         [[run]]\nid = \"mm\"\nwell = \".\"\nunit.stroke = \"2000 mm\"\nunit.speed = \"0.2 Hz\"\n\
+         [[run]]\nid = \"longer\"\nwell = \".\"\nunit.stroke = \"3 m\"\n",
+    );
+    let base = metrics(&m, 0);
+    let same = metrics(&m, 1);
+    assert_eq!(
+        base, same,
+        "bit-identical: the override only respells the well's values"
+    );
+    let longer = metrics(&m, 2);
+    assert_ne!(base, longer);
+    // A longer stroke at the same speed slides more per year: the tubing wears out sooner.
+    assert!(
+        longer.tubing_life_years < base.tubing_life_years,
+        "{longer:?} vs {base:?}"
+    );
+    // Fingerprint text: the resolved well.toml and the survey it read.
+    let p = SimRunner::new().prepare(&m.runs[1]).unwrap();
+    assert!(p.inputs.contains("stroke = \"2000 mm\""), "{}", p.inputs);
+    assert!(
+        p.inputs
+            .contains("--- survey.csv ---\nmd_m,inc_deg,azi_deg"),
+        "{}",
+        p.inputs
+    );
+}
+
+#[test]
+fn override_errors_name_the_manifest_line_and_well_errors_the_well() {
+    let m = manifest(
+        "[[run]]\nid = \"bare\"\nwell = \".\"\nunit.stroke = 2\n\
+         [[run]]\nid = \"taper\"\nwell = \".\"\nrods.1.diameter = \"19 mm\"\n\
+         [[run]]\nid = \"gone\"\nwell = \"no-such-well\"\n",
+    );
+    let r = SimRunner::new();
+    let err = |i: usize| match r.prepare(&m.runs[i]) {
+        Err(RunError::Input(e)) => e,
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("run {i} should fail"),
+    };
+    let e = err(0);
+    assert_eq!(
+        (e.file.as_path(), e.line),
+        (Path::new("m.toml"), Some(5)),
+        "{e}"
+    );
+    assert_eq!(e.field.as_deref(), Some("unit.stroke"));
+    // One taper only: rods.1 does not exist (0-based, as the parser's messages).
+    let e = err(1);
+    assert_eq!(e.line, Some(9), "{e}");
+    assert!(e.message.contains("out of range"), "{e}");
+    let e = err(2);
+    assert!(
+        e.to_string().contains("no-such-well") && e.to_string().contains("m.toml:10"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_key_no_well_has_is_a_manifest_error() {
+    let m = manifest("[[run]]\nwell = \".\"\n[run.sweep]\n\"transverse.modle\" = [1, 2]\n");
+    let e = SimRunner::new().check(&m).unwrap_err();
+    assert_eq!(e.line, Some(5), "{e}");
+    assert!(e.message.starts_with("unknown key"), "{e}");
+    let ok = manifest("[[run]]\nwell = \".\"\n[run.sweep]\n\"transverse.model\" = [1, 3]\n");
+    SimRunner::new().check(&ok).unwrap();
+}
