@@ -1,5 +1,7 @@
 //! `rodwear simulate` end to end: outputs, determinism, bad input.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -23,7 +25,15 @@ fn simulate(args: &[&str], out: &Path) -> std::process::Output {
 fn nodes_csv_is_byte_identical_on_repeated_runs() {
     let dir = tempfile::tempdir().unwrap();
     let w = well("s-shaped");
-    let args = [w.to_str().unwrap(), "--cycles", "1", "--snapshot", "2", "--monitor", "300"];
+    let args = [
+        w.to_str().unwrap(),
+        "--cycles",
+        "1",
+        "--snapshot",
+        "2",
+        "--monitor",
+        "300",
+    ];
     let a = simulate(&args, &dir.path().join("a"));
     let b = simulate(&args, &dir.path().join("b"));
     assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
@@ -50,7 +60,9 @@ fn nodes_csv_is_byte_identical_on_repeated_runs() {
         serde_json::from_slice(&std::fs::read(dir.path().join("a/summary.json")).unwrap()).unwrap();
     let t1 = &summary["models"][0]["table1"];
     assert!(t1["mean_force_n_per_m"].as_f64().unwrap() >= 0.0);
-    assert!(t1["max_force_n_per_m"].as_f64().unwrap() >= t1["mean_force_n_per_m"].as_f64().unwrap());
+    assert!(
+        t1["max_force_n_per_m"].as_f64().unwrap() >= t1["mean_force_n_per_m"].as_f64().unwrap()
+    );
 }
 
 #[test]
@@ -58,7 +70,18 @@ fn model_all_writes_every_model_and_the_comparison() {
     let dir = tempfile::tempdir().unwrap();
     let w = well("s-shaped");
     let out = dir.path().join("all");
-    let o = simulate(&[w.to_str().unwrap(), "--model", "all", "--cycles", "1", "--snapshot", "3"], &out);
+    let o = simulate(
+        &[
+            w.to_str().unwrap(),
+            "--model",
+            "all",
+            "--cycles",
+            "1",
+            "--snapshot",
+            "3",
+        ],
+        &out,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for m in 1..=3 {
         assert!(out.join(format!("nodes_model{m}.csv")).exists());
@@ -66,7 +89,13 @@ fn model_all_writes_every_model_and_the_comparison() {
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["models"].as_array().unwrap().len(), 3);
-    assert_eq!(summary["comparison"]["differences"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        summary["comparison"]["differences"]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
 }
 
 #[test]
@@ -81,7 +110,12 @@ fn bad_input_exits_2_and_writes_nothing() {
         vec!["/nonexistent/well"],
     ] {
         let o = simulate(&args, &out);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         assert!(String::from_utf8_lossy(&o.stderr).starts_with("error: "));
         assert!(!out.join("nodes.csv").exists());
     }

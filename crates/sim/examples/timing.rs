@@ -1,7 +1,10 @@
 //! Timing of one run: `cargo run -p rodwear-sim --release --example timing -- WELL MODEL CYCLES`.
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).map(String::as_str).unwrap_or("wells/paper-example");
+    let path = args
+        .get(1)
+        .map(String::as_str)
+        .unwrap_or("wells/paper-example");
     let model = args.get(2).and_then(|m| m.parse::<i64>().ok()).unwrap_or(1);
     let cycles = args.get(3).and_then(|m| m.parse::<u32>().ok()).unwrap_or(1);
     let well = match rodwear_well::load_well(std::path::Path::new(path)) {

@@ -128,7 +128,11 @@ const GEOMETRY_STEP: f64 = 0.05;
 /// 5 cm from the wellhead to below the pump.
 pub fn geometry_table(well: &Well, trajectory: &Trajectory) -> Result<GeometryTable, SimError> {
     let md_end = well.rod_string_length().max(trajectory.total_md()).max(1.0);
-    Ok(GeometryTable::from_trajectory(trajectory, md_end, GEOMETRY_STEP)?)
+    Ok(GeometryTable::from_trajectory(
+        trajectory,
+        md_end,
+        GEOMETRY_STEP,
+    )?)
 }
 
 /// The coupled simulation for stepping (FMU): the live longitudinal model and the
@@ -228,7 +232,8 @@ impl Simulation {
             }
             self.snapshot = self.longitudinal.snapshot();
             let t = t0 + h * k as f64;
-            self.axial.fill_from_snapshot(&self.snapshot, self.solver.mesh());
+            self.axial
+                .fill_from_snapshot(&self.snapshot, self.solver.mesh());
             self.axial.time = t;
             let peak = self.axial.force.iter().copied().fold(0.0, f64::max);
             if peak > self.max_tension {
@@ -492,9 +497,6 @@ pub fn run_with(
         }
         None => dt_stable,
     };
-    if std::env::var_os("RODWEAR_DEBUG").is_some() {
-        eprintln!("max tension {max_tension} N, stable dt {dt_stable} s, chosen {dt} s");
-    }
     // Whole number of steps per sample interval.
     let sub = (sample_dt / dt).ceil().max(1.0) as usize;
     let dt = sample_dt / sub as f64;
@@ -503,8 +505,7 @@ pub fn run_with(
     let t_end = opts.cycles as f64 * period;
     let mut node_rec = NodeStatsRecorder::new(&mesh, t_rec, t_end);
     let map_samples = opts.map_samples_per_cycle.max(1);
-    let mut map_rec =
-        ContactMapRecorder::new(n, t_rec, period / map_samples as f64, map_samples);
+    let mut map_rec = ContactMapRecorder::new(n, t_rec, period / map_samples as f64, map_samples);
     let mut snap_rec = SnapshotRecorder::new(t_rec, &opts.snapshot_times);
     let mut mon_rec = MonitorRecorder::new(&mesh, t_rec, t_end, &opts.monitor_depths);
     let mut wear = if opts.wear {
@@ -613,7 +614,11 @@ pub fn run_with(
         .iter()
         .flat_map(|s| SnapshotTable::from_snapshot(&mesh, s))
         .collect();
-    let monitor_tables = mon_rec.series.iter().map(MonitorTable::from_series).collect();
+    let monitor_tables = mon_rec
+        .series
+        .iter()
+        .map(MonitorTable::from_series)
+        .collect();
     let duration = node_rec.duration().max(f64::MIN_POSITIVE);
     let coupling_side_loads = mesh
         .nodes()
@@ -638,7 +643,8 @@ pub fn run_with(
             contact_fraction: rod_contact[r] / duration,
         })
         .collect();
-    let mut rod_extent: Vec<(f64, f64)> = vec![(f64::INFINITY, f64::NEG_INFINITY); mesh.rod_count() + 1];
+    let mut rod_extent: Vec<(f64, f64)> =
+        vec![(f64::INFINITY, f64::NEG_INFINITY); mesh.rod_count() + 1];
     for (i, p) in mesh.nodes().iter().enumerate() {
         if p.body == ContactBody::Rod {
             rod_side_loads[p.rod - 1].mean_n += node_stats[i].mean_side_load_n;
@@ -689,7 +695,9 @@ fn wear_accumulator(well: &Well, mesh: &Mesh) -> Result<WearAccumulator, SimErro
         .iter()
         .map(|p| {
             let guide = if p.body == ContactBody::Guide {
-                well.guides.iter().find(|g| p.x >= g.from_md && p.x <= g.to_md)
+                well.guides
+                    .iter()
+                    .find(|g| p.x >= g.from_md && p.x <= g.to_md)
             } else {
                 None
             };

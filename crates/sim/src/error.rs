@@ -2,8 +2,8 @@
 
 use rodwear_longitudinal::LongitudinalError;
 use rodwear_transverse::TransverseError;
-use rodwear_well::InputError;
 use rodwear_wear::WearError;
+use rodwear_well::InputError;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {

@@ -1,6 +1,8 @@
 //! The bundled wells run without NaN or blow-up for all three models over 3 cycles, and the
 //! stepping driver (FMU path) agrees with itself after a reset.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use std::path::PathBuf;
 
 use rodwear_longitudinal::{run_to_periodic, CycleOptions};
@@ -17,7 +19,11 @@ fn three_models_three_cycles(name: &str) {
     let well = load_well(&well_dir(name)).unwrap();
     let trajectory = Trajectory::from_survey(&well.survey).unwrap();
     let cycle = run_to_periodic(&well, &trajectory, &CycleOptions::from_well(&well)).unwrap();
-    for model in [TransverseModel::One, TransverseModel::Two, TransverseModel::Three] {
+    for model in [
+        TransverseModel::One,
+        TransverseModel::Two,
+        TransverseModel::Three,
+    ] {
         let opts = SimOptions {
             model: Some(model),
             cycles: 3,
@@ -99,7 +105,8 @@ fn stepping_driver_is_finite_and_repeats_after_reset() {
     for k in 1..=100 {
         let t = 0.02 * k as f64;
         let x = 0.5 * well.unit.stroke * (1.0 - (2.0 * std::f64::consts::PI * t / period).cos());
-        ext.step(0.02, Drive::PolishedRod { position_m: x }).unwrap();
+        ext.step(0.02, Drive::PolishedRod { position_m: x })
+            .unwrap();
     }
     let a = ext.outputs();
     let rel = (a.polished_rod_load_n - last.polished_rod_load_n).abs() / last.polished_rod_load_n;

@@ -24,7 +24,8 @@ fn bench(c: &mut Criterion) {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../wells/paper-example");
     let well = load_well(&dir).expect("paper-example well");
     let trajectory = Trajectory::from_survey(&well.survey).expect("trajectory");
-    let cycle = run_to_periodic(&well, &trajectory, &CycleOptions::from_well(&well)).expect("cycle");
+    let cycle =
+        run_to_periodic(&well, &trajectory, &CycleOptions::from_well(&well)).expect("cycle");
     let mesh = Mesh::build(
         &well.rods,
         &well.guides,

@@ -70,7 +70,12 @@ impl NodalAxial {
                 j += 1;
             }
             let (f, v) = if m == 1 || x <= xs[0] {
-                (fs[0], vs.first().copied().unwrap_or(snapshot.polished_rod_velocity))
+                (
+                    fs[0],
+                    vs.first()
+                        .copied()
+                        .unwrap_or(snapshot.polished_rod_velocity),
+                )
             } else if x >= xs[m - 1] {
                 (
                     fs[m - 1],
@@ -110,7 +115,12 @@ impl NodalAxial {
         self.polished_rod_velocity =
             a.polished_rod_velocity + theta * (b.polished_rod_velocity - a.polished_rod_velocity);
         lerp_into(&mut self.force, &a.force, &b.force, theta);
-        lerp_into(&mut self.axial_velocity, &a.axial_velocity, &b.axial_velocity, theta);
+        lerp_into(
+            &mut self.axial_velocity,
+            &a.axial_velocity,
+            &b.axial_velocity,
+            theta,
+        );
     }
 
     /// Copy `other` into `self` without reallocating.

@@ -196,7 +196,11 @@ impl Mesh {
                 node.body_length = trib;
             }
             node.mass = mass;
-            let density = if volume > 0.0 { mass / volume } else { tp.density };
+            let density = if volume > 0.0 {
+                mass / volume
+            } else {
+                tp.density
+            };
             node.buoyant_weight = (density - fluid_density) * GRAVITY * volume;
             node.bending_stiffness = if ei_w > 0.0 { ei / ei_w } else { 0.0 };
             mass_per_length[i] = mpl;
@@ -401,8 +405,8 @@ mod tests {
         }
         assert!(mesh.intervals().iter().all(|&h| (h - 0.5).abs() < 1e-9));
         let total: f64 = mesh.nodes().iter().map(|n| n.mass).sum();
-        let exact = tapers[0].density * tapers[0].area() * 1305.0
-            + 144.0 * tapers[0].coupling_extra_mass();
+        let exact =
+            tapers[0].density * tapers[0].area() * 1305.0 + 144.0 * tapers[0].coupling_extra_mass();
         assert!((total - exact).abs() < 1e-9 * exact, "{total} vs {exact}");
         let trib: f64 = mesh.nodes().iter().map(|n| n.tributary_length).sum();
         assert!((trib - 1305.0).abs() < 1e-9);
@@ -413,7 +417,11 @@ mod tests {
         // 7/8 in over 3/4 in, lengths not multiples of the rod length.
         let tapers = [taper(400.5, 0.0222), taper(600.2, 0.0191)];
         let mesh = Mesh::build(&tapers, &[], 0.062, 900.0, 0.5).unwrap();
-        let hmin = mesh.intervals().iter().copied().fold(f64::INFINITY, f64::min);
+        let hmin = mesh
+            .intervals()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
         assert!(hmin > 0.25, "{hmin}");
         assert!((mesh.length() - 1000.7).abs() < 1e-9);
         // A coupling at the taper change.

@@ -726,6 +726,8 @@ impl TransverseSolver {
         }
     }
 
+    // Indexes several parallel arrays per node: a range loop reads clearest.
+    #[allow(clippy::needless_range_loop)]
     fn restrain(&mut self, dt: f64) -> Result<(), TransverseError> {
         let n = self.n;
         let gamma = self.params.restitution;
@@ -735,7 +737,12 @@ impl TransverseSolver {
         let paper = self.params.contact_rule == ContactForceRule::Paper;
         let nodes = self.mesh.nodes();
         for i in self.first_free..n - 1 {
-            let (u, w, vu, vw) = (self.y[i], self.y[n + i], self.y[2 * n + i], self.y[3 * n + i]);
+            let (u, w, vu, vw) = (
+                self.y[i],
+                self.y[n + i],
+                self.y[2 * n + i],
+                self.y[3 * n + i],
+            );
             let c = nodes[i].clearance;
             let r = u.hypot(w);
             if !(r.is_finite() && vu.is_finite() && vw.is_finite()) {
@@ -788,6 +795,7 @@ impl TransverseSolver {
         Ok(())
     }
 
+    #[allow(clippy::needless_range_loop)]
     fn contact_forces(&mut self, dt: f64) {
         let n = self.n;
         let paper = self.params.contact_rule == ContactForceRule::Paper;
@@ -972,8 +980,10 @@ fn rhs(
         let geo_u = co.alpha[i] * (fp * (u[i + 1] - u[i]) - fm * (u[i] - u[i - 1]));
         let geo_w = co.alpha[i] * (fp * (w[i + 1] - w[i]) - fm * (w[i] - w[i - 1]));
         let f = st.force[i];
-        let fu = f * st.k1[i] + gs * geo_u - bend_u - damping * vu[i] + co.weight_pl[i] * st.down1[i];
-        let fw = f * st.k2[i] + gs * geo_w - bend_w - damping * vw[i] + co.weight_pl[i] * st.down2[i];
+        let fu =
+            f * st.k1[i] + gs * geo_u - bend_u - damping * vu[i] + co.weight_pl[i] * st.down1[i];
+        let fw =
+            f * st.k2[i] + gs * geo_w - bend_w - damping * vw[i] + co.weight_pl[i] * st.down2[i];
         dvu[i] = fu * co.inv_mpl[i];
         dvw[i] = fw * co.inv_mpl[i];
     }

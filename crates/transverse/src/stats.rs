@@ -389,14 +389,17 @@ impl SnapshotTable {
             if idx.is_empty() {
                 continue;
             }
-            let mean =
-                idx.iter().map(|&i| snap.force_n_per_m[i]).sum::<f64>() / idx.len() as f64;
+            let mean = idx.iter().map(|&i| snap.force_n_per_m[i]).sum::<f64>() / idx.len() as f64;
             let best = idx
                 .iter()
                 .copied()
                 .max_by(|&a, &b| snap.force_n_per_m[a].total_cmp(&snap.force_n_per_m[b]))
                 .unwrap_or(0);
-            let contact: Vec<usize> = idx.iter().copied().filter(|&i| snap.in_contact[i]).collect();
+            let contact: Vec<usize> = idx
+                .iter()
+                .copied()
+                .filter(|&i| snap.in_contact[i])
+                .collect();
             let mut list: Vec<usize> = match body {
                 ContactBody::Coupling => contact
                     .iter()

@@ -1,6 +1,8 @@
 //! Physics checks of the transverse model against analytic answers (physics.md section 5).
 //! Each test prints its measured error.
 
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
 use nalgebra::{DMatrix, SymmetricEigen};
 use rodwear_transverse::{
     GeometrySample, GeometryTable, Mesh, NodalAxial, TransverseParams, TransverseSolver,
@@ -92,7 +94,10 @@ fn tensioned_frequency(len: f64, tension: f64) -> f64 {
 fn clamped_clamped_frequencies_with_and_without_tension() {
     let len: f64 = 10.0;
     let scale = (EI / (RHO_A * len.powi(4))).sqrt();
-    let exact0 = [4.730_040_7_f64.powi(2) * scale, 7.853_204_6_f64.powi(2) * scale];
+    let exact0 = [
+        4.730_040_7_f64.powi(2) * scale,
+        7.853_204_6_f64.powi(2) * scale,
+    ];
     let mut errors = Vec::new();
     for &n in &[25usize, 50, 100, 200] {
         let mesh = Mesh::uniform(len, n, RHO_A, EI, 1e3, 0.0);
@@ -109,19 +114,30 @@ fn clamped_clamped_frequencies_with_and_without_tension() {
     // Second order in space: error ratio ~4 per halving.
     for k in 1..errors.len() {
         let order = (errors[k - 1] / errors[k]).log2();
-        println!("space convergence order (omega1) at n = {}: {order:.3}", 25 << k);
+        println!(
+            "space convergence order (omega1) at n = {}: {order:.3}",
+            25 << k
+        );
         assert!((order - 2.0).abs() < 0.25, "order {order}");
     }
     // Tension raises the frequencies, as the exact tensioned-beam equation says.
     for &tension in &[1e3, 1e4] {
         let mesh = Mesh::uniform(len, 200, RHO_A, EI, 1e3, 0.0);
-        let mut s = solver(mesh, straight(len), params(TransverseModel::Two, 0.0), tension);
+        let mut s = solver(
+            mesh,
+            straight(len),
+            params(TransverseModel::Two, 0.0),
+            tension,
+        );
         let w = frequencies(&mut s);
         let string1 = std::f64::consts::PI / len * (tension / RHO_A).sqrt();
         let ex1 = tensioned_frequency(len, tension);
         assert!(ex1 > string1 && ex1 < exact0[0] + string1);
         let e = (w[0] - ex1).abs() / ex1;
-        println!("tension {tension} N: omega1 {:.5} exact {ex1:.5} (untensioned {:.5}) rel err {e:.2e}", w[0], exact0[0]);
+        println!(
+            "tension {tension} N: omega1 {:.5} exact {ex1:.5} (untensioned {:.5}) rel err {e:.2e}",
+            w[0], exact0[0]
+        );
         assert!(e < 2e-3, "{e}");
         assert!(w[0] > exact0[0] * 1.01);
     }
@@ -135,7 +151,12 @@ fn buckling_above_the_euler_load_and_not_below() {
     for &ratio in &[0.9, 1.1] {
         let n = 40;
         let mesh = Mesh::uniform(len, n, RHO_A, EI, 1e3, 0.0);
-        let mut s = solver(mesh, straight(len), params(TransverseModel::Two, 0.0), -ratio * p_cr);
+        let mut s = solver(
+            mesh,
+            straight(len),
+            params(TransverseModel::Two, 0.0),
+            -ratio * p_cr,
+        );
         let x: Vec<f64> = s.mesh().nodes().iter().map(|p| p.x).collect();
         let amp = 1e-6;
         let u: Vec<f64> = x
@@ -179,7 +200,10 @@ fn buckling_above_the_euler_load_and_not_below() {
             }
         }
         let sym = (&a + a.transpose()) * 0.5;
-        SymmetricEigen::new(sym).eigenvalues.iter().fold(f64::INFINITY, |m, &v| m.min(v))
+        SymmetricEigen::new(sym)
+            .eigenvalues
+            .iter()
+            .fold(f64::INFINITY, |m, &v| m.min(v))
     };
     let (mut lo, mut hi) = (0.5 * p_cr, 1.5 * p_cr);
     for _ in 0..40 {
@@ -191,7 +215,10 @@ fn buckling_above_the_euler_load_and_not_below() {
         }
     }
     let err = (0.5 * (lo + hi) - p_cr).abs() / p_cr;
-    println!("discrete buckling load {:.3} N vs 4 pi^2 EI/L^2 = {p_cr:.3} N: rel err {err:.2e}", 0.5 * (lo + hi));
+    println!(
+        "discrete buckling load {:.3} N vs 4 pi^2 EI/L^2 = {p_cr:.3} N: rel err {err:.2e}",
+        0.5 * (lo + hi)
+    );
     assert!(err < 2e-3);
 }
 
@@ -221,7 +248,8 @@ fn averaged_contact(
         s.step(&end).unwrap();
         if end.time > t_total - t_avg {
             let f = s.frame();
-            let mean: f64 = idx.iter().map(|&i| f.force_per_length[i]).sum::<f64>() / idx.len() as f64;
+            let mean: f64 =
+                idx.iter().map(|&i| f.force_per_length[i]).sum::<f64>() / idx.len() as f64;
             sum += mean * dt;
             time += dt;
             for &i in &idx {
@@ -232,7 +260,14 @@ fn averaged_contact(
             }
         }
     }
-    (sum / time, if angle_count > 0.0 { angle_sum / angle_count } else { f64::NAN })
+    (
+        sum / time,
+        if angle_count > 0.0 {
+            angle_sum / angle_count
+        } else {
+            f64::NAN
+        },
+    )
 }
 
 #[test]
@@ -253,7 +288,9 @@ fn static_contact_force_on_a_constant_curvature_arc_is_f_k() {
         let (f, _) = averaged_contact(&mut s, tension, 4.0, 1.0, 20.0, 40.0);
         let exact = tension * k;
         let err = (f - exact).abs() / exact;
-        println!("{model:?}: arc contact force {f:.4} N/m vs F k = {exact:.4} N/m, rel err {err:.2e}");
+        println!(
+            "{model:?}: arc contact force {f:.4} N/m vs F k = {exact:.4} N/m, rel err {err:.2e}"
+        );
         assert!(err < 0.01, "{err}");
     }
 }
@@ -350,7 +387,9 @@ fn smooth_state(x: &[f64], len: f64, amp: f64) -> (Vec<f64>, Vec<f64>) {
     let pi = std::f64::consts::PI;
     let u = x
         .iter()
-        .map(|&x| amp * ((2.0 * pi * x / len).sin().powi(2) + 0.3 * (3.0 * pi * x / len).sin().powi(2)))
+        .map(|&x| {
+            amp * ((2.0 * pi * x / len).sin().powi(2) + 0.3 * (3.0 * pi * x / len).sin().powi(2))
+        })
         .collect();
     let w = x
         .iter()
@@ -365,7 +404,12 @@ fn discrete_energy_is_conserved_without_damping_and_contact() {
     let n = 80;
     let mesh = Mesh::uniform(len, n, RHO_A, EI, 1e3, 0.0);
     let tension = 2e4;
-    let mut s = solver(mesh, straight(len), params(TransverseModel::Two, 0.0), tension);
+    let mut s = solver(
+        mesh,
+        straight(len),
+        params(TransverseModel::Two, 0.0),
+        tension,
+    );
     let x: Vec<f64> = s.mesh().nodes().iter().map(|p| p.x).collect();
     let (u, w) = smooth_state(&x, len, 0.01);
     let z = vec![0.0; x.len()];
@@ -379,7 +423,12 @@ fn discrete_energy_is_conserved_without_damping_and_contact() {
     let mut drifts = Vec::new();
     for &div in &[4.0, 8.0, 16.0] {
         let mesh = Mesh::uniform(len, n, RHO_A, EI, 1e3, 0.0);
-        let mut s = solver(mesh, straight(len), params(TransverseModel::Two, 0.0), tension);
+        let mut s = solver(
+            mesh,
+            straight(len),
+            params(TransverseModel::Two, 0.0),
+            tension,
+        );
         s.set_state(&u, &w, &z, &z);
         let dt = dt0 / div;
         let steps = (t_total / dt).round() as usize;
@@ -401,7 +450,7 @@ fn discrete_energy_is_conserved_without_damping_and_contact() {
         assert!(order > 3.5);
     }
     let worst = drifts[2];
-    
+
     assert!(worst < 1e-6);
 }
 
@@ -413,7 +462,12 @@ fn fourth_order_convergence_in_time() {
     let t_end = 0.2;
     let run = |steps: usize| -> Vec<f64> {
         let mesh = Mesh::uniform(len, n, RHO_A, EI, 1e3, 0.0);
-        let mut s = solver(mesh, straight(len), params(TransverseModel::Two, 0.5), tension);
+        let mut s = solver(
+            mesh,
+            straight(len),
+            params(TransverseModel::Two, 0.5),
+            tension,
+        );
         let x: Vec<f64> = s.mesh().nodes().iter().map(|p| p.x).collect();
         let (u, w) = smooth_state(&x, len, 0.01);
         let z = vec![0.0; x.len()];
@@ -427,7 +481,12 @@ fn fourth_order_convergence_in_time() {
         s.u().to_vec()
     };
     let mesh = Mesh::uniform(len, n, RHO_A, EI, 1e3, 0.0);
-    let probe = solver(mesh, straight(len), params(TransverseModel::Two, 0.5), tension);
+    let probe = solver(
+        mesh,
+        straight(len),
+        params(TransverseModel::Two, 0.5),
+        tension,
+    );
     let base = (t_end / probe.stable_time_step(tension)).ceil() as usize;
     let reference = run(base * 128);
     let err = |steps: usize| {
@@ -441,7 +500,11 @@ fn fourth_order_convergence_in_time() {
     let errs: Vec<f64> = [4, 8, 16].iter().map(|&m| err(base * m)).collect();
     for k in 1..errs.len() {
         let order = (errs[k - 1] / errs[k]).log2();
-        println!("time convergence: err {:.3e} -> {:.3e}, order {order:.3}", errs[k - 1], errs[k]);
+        println!(
+            "time convergence: err {:.3e} -> {:.3e}, order {order:.3}",
+            errs[k - 1],
+            errs[k]
+        );
         assert!((order - 4.0).abs() < 0.3, "order {order}");
     }
 }
@@ -465,7 +528,9 @@ fn bishop_form_equals_the_frenet_form_on_a_helix_and_a_planar_curve() {
     .unwrap();
     // Planar: k(s) = 0.01 sin(pi s / 50), T = 0: the Frenet form is F k - EI k''.
     let kp = |s: f64| 0.01 * (std::f64::consts::PI * s / 50.0).sin();
-    let kpp = |s: f64| -0.01 * (std::f64::consts::PI / 50.0).powi(2) * (std::f64::consts::PI * s / 50.0).sin();
+    let kpp = |s: f64| {
+        -0.01 * (std::f64::consts::PI / 50.0).powi(2) * (std::f64::consts::PI * s / 50.0).sin()
+    };
     let planar = GeometryTable::from_fn(0.0, len, 0.01, |s| GeometrySample {
         k1: kp(s),
         ..Default::default()
