@@ -150,9 +150,9 @@ pub struct ContactMapRecorder {
     samples: usize,
     n: usize,
     next: usize,
-    /// Row-major [sample][node], N/m.
+    /// Row-major `[sample][node]`, N/m.
     pub force: Vec<f32>,
-    /// Row-major [sample][node], m.
+    /// Row-major `[sample][node]`, m.
     pub distance: Vec<f32>,
 }
 
