@@ -5,7 +5,8 @@
 //! **TOML** (`.toml`):
 //!
 //! ```toml
-//! cycles = 1                      # per run: a count, or "periodic" (until the cycle repeats)
+//! cycles = 1                      # transverse cycles per run, or "periodic" (the default:
+//!                                 # the simulation's own choice after the periodic state)
 //!
 //! [defaults]                      # overrides applied to every run
 //! transverse.node_spacing = "2 m"
@@ -50,13 +51,17 @@ use rodwear_well::InputError;
 use crate::hash::Sha256;
 use crate::overrides::{display_value, KeyPath};
 
-/// How long each run is simulated.
+/// How long each run is simulated. In both cases the longitudinal model is first iterated
+/// until its cycle repeats (the well's `longitudinal.periodic_tolerance`, at most
+/// `longitudinal.max_cycles`); this sets the transverse cycles played from rest after it
+/// (statistics and wear come from the last one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Cycles {
-    /// Exactly this many pumping cycles.
+    /// Exactly this many transverse cycles (1 is the quick look; 2 lets the first absorb
+    /// the start from rest).
     Count(u32),
-    /// Until the cycle repeats (the well's `longitudinal.periodic_tolerance`), at most
-    /// `longitudinal.max_cycles`.
+    /// The simulation's default (`rodwear_sim::SimOptions::default().cycles`, 2), the same
+    /// as `rodwear simulate` without `--cycles`. The manifest's default.
     Periodic,
 }
 

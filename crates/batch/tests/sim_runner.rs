@@ -95,3 +95,26 @@ fn a_key_no_well_has_is_a_manifest_error() {
     let ok = manifest("[[run]]\nwell = \".\"\n[run.sweep]\n\"transverse.model\" = [1, 3]\n");
     SimRunner::new().check(&ok).unwrap();
 }
+
+#[test]
+fn doubling_the_wear_factors_halves_the_life_and_changes_nothing_else() {
+    // Archard / White-Dawson: groove area grows linearly with the wear factor, and the
+    // allowed groove is fixed, so the life is inversely proportional to it. The dynamics do
+    // not depend on wear: loads must be bit-identical. (Defaults: 2e-10 1/psi.)
+    let m = manifest(
+        "[[run]]\nwell = \".\"\n\
+         [[run]]\nid = \"soft\"\nwell = \".\"\n\
+         wear.tubing_wear_factor = \"4e-10 1/psi\"\nwear.rod_body_wear_factor = \"4e-10 1/psi\"\n",
+    );
+    let base = metrics(&m, 0);
+    let soft = metrics(&m, 1);
+    assert!(base.tubing_life_years.is_finite() && base.tubing_life_years > 0.0);
+    let ratio = base.tubing_life_years / soft.tubing_life_years;
+    assert!((ratio - 2.0).abs() < 1e-9, "life ratio {ratio}");
+    assert_eq!(base.critical_md_m, soft.critical_md_m);
+    assert_eq!(
+        base.peak_polished_rod_load_n.to_bits(),
+        soft.peak_polished_rod_load_n.to_bits()
+    );
+    assert_eq!(base.max_side_load_n.to_bits(), soft.max_side_load_n.to_bits());
+}
