@@ -33,6 +33,7 @@ pub mod api;
 pub mod description;
 pub mod ffi;
 pub mod model;
+pub mod sim_model;
 pub mod slave;
 pub mod variables;
 

@@ -86,7 +86,8 @@ pub trait CoSimModel: Send {
     fn clone_box(&self) -> Box<dyn CoSimModel>;
 }
 
-/// Build the model for a configuration.
+/// Build the model for a configuration: [`crate::sim_model::SimModel`], the coupled
+/// simulation of `rodwear-sim`.
 pub fn build(config: &ModelConfig) -> Result<Box<dyn CoSimModel>, ModelError> {
     if !(1..=3).contains(&config.model) {
         return Err(ModelError::BadModel {
@@ -103,91 +104,5 @@ pub fn build(config: &ModelConfig) -> Result<Box<dyn CoSimModel>, ModelError> {
             path: config.well.clone(),
         });
     }
-    Ok(Box::new(StandIn::new(config)))
-}
-
-/// A stand-in used until the coupled simulation lands: the pump as one mass on the rod's
-/// spring, driven by a harmonic unit (6 m, 6 spm) or by the input.
-#[derive(Debug, Clone)]
-struct StandIn {
-    time: f64,
-    stroke: f64,
-    omega: f64,
-    rod_top: f64,
-    pump: f64,
-    pump_velocity: f64,
-    stiffness: f64,
-    mass: f64,
-    damping: f64,
-    weight: f64,
-    wear: f64,
-    length: f64,
-    use_internal: bool,
-}
-
-impl StandIn {
-    fn new(config: &ModelConfig) -> Self {
-        StandIn {
-            time: 0.0,
-            stroke: 6.0,
-            omega: 2.0 * std::f64::consts::PI * 0.1,
-            rod_top: 0.0,
-            pump: 0.0,
-            pump_velocity: 0.0,
-            stiffness: 2.0e4,
-            mass: 3.9e3,
-            damping: 2.0e3,
-            weight: 3.0e4,
-            wear: 0.0,
-            length: 1305.0,
-            use_internal: config.use_internal_unit,
-        }
-    }
-}
-
-impl CoSimModel for StandIn {
-    fn step(&mut self, dt: f64, drive: Drive) -> Result<(), ModelError> {
-        let n = (dt / 1e-3).ceil().max(1.0) as usize;
-        let h = dt / n as f64;
-        let start_top = self.rod_top;
-        for i in 0..n {
-            let t = self.time + h;
-            self.rod_top = match (drive, self.use_internal) {
-                (Drive::PolishedRod { position_m }, false) => {
-                    start_top + (position_m - start_top) * (i + 1) as f64 / n as f64
-                }
-                _ => 0.5 * self.stroke * (1.0 - (self.omega * t).cos()),
-            };
-            let force =
-                self.stiffness * (self.rod_top - self.pump) - self.damping * self.pump_velocity;
-            self.pump_velocity += h * force / self.mass;
-            self.pump += h * self.pump_velocity;
-            self.wear += h * 1e-12 * force.abs();
-            self.time = t;
-        }
-        Ok(())
-    }
-
-    fn outputs(&self) -> Outputs {
-        let pump_load = self.stiffness * (self.rod_top - self.pump);
-        let mut contact_force = [0.0; CONTACT_BINS];
-        for (i, f) in contact_force.iter_mut().enumerate() {
-            *f = (pump_load.abs() * 1e-3) * (1.0 + i as f64).recip();
-        }
-        Outputs {
-            polished_rod_displacement: self.rod_top,
-            polished_rod_load: self.weight + pump_load,
-            pump_load,
-            max_contact_force: contact_force[0],
-            max_contact_md: 0.5 * self.length / CONTACT_BINS as f64,
-            couplings_in_contact: (pump_load.abs() / 1e3) as i32,
-            tubing_wear_depth_max: self.wear,
-            contact_bin_length: self.length / CONTACT_BINS as f64,
-            contact_force,
-        }
-    }
-
-    fn clone_box(&self) -> Box<dyn CoSimModel> {
-        Box::new(self.clone())
-    }
+    Ok(Box::new(crate::sim_model::SimModel::build(config)?))
 }

@@ -1,0 +1,70 @@
+//! The FMU's model: `rodwear_sim::Simulation`, the same coupled longitudinal + transverse +
+//! wear driver the CLI uses, behind [`CoSimModel`].
+
+use rodwear_sim::{Drive as SimDrive, SimOptions, Simulation};
+use rodwear_well::{load_well, TransverseModel};
+
+use crate::model::{CoSimModel, Drive, ModelConfig, ModelError, Outputs};
+use crate::variables::CONTACT_BINS;
+
+/// `rodwear_sim::Simulation` stepped by the FMU.
+#[derive(Clone)]
+pub struct SimModel {
+    sim: Simulation,
+}
+
+impl SimModel {
+    /// Load the well, apply the FMU's parameters over well.toml's, and build the simulation.
+    pub fn build(config: &ModelConfig) -> Result<SimModel, ModelError> {
+        let model =
+            TransverseModel::from_number(i64::from(config.model)).ok_or(ModelError::BadModel {
+                model: config.model,
+            })?;
+        let mut well = load_well(&config.well).map_err(|e| ModelError::Input(e.to_string()))?;
+        well.transverse.model = model;
+        well.transverse.node_spacing = config.node_spacing;
+        let opts = SimOptions {
+            model: Some(model),
+            depth_bins: CONTACT_BINS,
+            ..SimOptions::default()
+        };
+        let sim =
+            Simulation::new(&well, &opts).map_err(|e| ModelError::Simulation(e.to_string()))?;
+        Ok(SimModel { sim })
+    }
+}
+
+impl CoSimModel for SimModel {
+    fn step(&mut self, dt: f64, drive: Drive) -> Result<(), ModelError> {
+        let drive = match drive {
+            Drive::Internal => SimDrive::Internal,
+            Drive::PolishedRod { position_m } => SimDrive::PolishedRod { position_m },
+        };
+        self.sim
+            .step(dt, drive)
+            .map_err(|e| ModelError::Simulation(e.to_string()))
+    }
+
+    fn outputs(&self) -> Outputs {
+        let o = self.sim.outputs();
+        let mut contact_force = [0.0; CONTACT_BINS];
+        for (to, from) in contact_force.iter_mut().zip(&o.contact_force_bins_n_per_m) {
+            *to = *from;
+        }
+        Outputs {
+            polished_rod_displacement: o.polished_rod_position_m,
+            polished_rod_load: o.polished_rod_load_n,
+            pump_load: o.pump_load_n,
+            max_contact_force: o.max_contact_force_n_per_m,
+            max_contact_md: o.max_contact_md_m,
+            couplings_in_contact: i32::try_from(o.couplings_in_contact).unwrap_or(i32::MAX),
+            tubing_wear_depth_max: o.max_tubing_wear_depth_m,
+            contact_bin_length: o.bin_bottom_md_m.first().copied().unwrap_or(0.0),
+            contact_force,
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn CoSimModel> {
+        Box::new(self.clone())
+    }
+}
