@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use rodwear_wear::{crescent, life, ContactBody, WearResult};
+use rodwear_wear::{crescent, life, WearResult};
 
 use crate::guides::{side_load_per_coupling, CouplingLoad};
 use crate::input::{ReportInput, TrajectoryRow};
@@ -197,18 +197,6 @@ fn row_at(rows: &[TrajectoryRow], md: f64) -> Option<&TrajectoryRow> {
         .min_by(|a, b| (a.md - md).abs().total_cmp(&(b.md - md).abs()))
 }
 
-/// Which kind of body cuts a groove of radius `radius`, by the nearest node radius.
-fn body_of(wear: &WearResult, radius: f64) -> Option<ContactBody> {
-    wear.nodes
-        .iter()
-        .min_by(|a, b| {
-            (a.radius - radius)
-                .abs()
-                .total_cmp(&(b.radius - radius).abs())
-        })
-        .map(|n| n.body)
-}
-
 /// Compute the summary of a report.
 pub fn summarize(input: &ReportInput) -> Summary {
     let well = &input.well;
@@ -295,9 +283,7 @@ pub fn summarize(input: &ReportInput) -> Summary {
         critical_inclination_deg: crit_row.map(|t| r(t.inclination.to_degrees())),
         critical_dls_deg_per_30m: crit_row.map(|t| r(t.dls.to_degrees() * 30.0)),
         critical_angle_from_high_side_deg: crit.map(|c| deg(c.angle_from_high_side)),
-        critical_body: crit
-            .and_then(|c| body_of(wear, c.groove_radius))
-            .map(|b| b.as_str().to_string()),
+        critical_body: crit.and_then(|c| c.body).map(|b| b.as_str().to_string()),
         critical_deviation_section: crit.and_then(|c| section_of(&sections, c.md)),
         wall_loss_after_year_mm: depth_year.map(|d| r(d * 1e3)),
         wall_loss_after_year_percent: depth_year.map(|d| r(100.0 * d / wall)),

@@ -57,6 +57,9 @@ fn bench(c: &mut Criterion) {
         })
     });
     c.bench_function("finish", |b| b.iter(|| acc.finish(10.0)));
+    c.bench_function("deepest_groove_after", |b| {
+        b.iter(|| acc.deepest_groove_after(1.0, 10.0))
+    });
 }
 
 criterion_group!(benches, bench);

@@ -218,6 +218,8 @@ pub struct WearAccumulator {
     cell_area: Vec<f64>,
     /// Sum of (groove area x body radius) per cell, m3, for the groove radius.
     cell_area_radius: Vec<f64>,
+    /// Groove area per MD bin by body: [rod, coupling, guide], m2.
+    bin_area_by_body: Vec<[f64; 3]>,
     node_work: Vec<f64>,
     node_impulse: Vec<f64>,
     node_contact_time: Vec<f64>,
@@ -292,6 +294,7 @@ impl WearAccumulator {
             cell_energy: vec![0.0; cells],
             cell_area: vec![0.0; cells],
             cell_area_radius: vec![0.0; cells],
+            bin_area_by_body: vec![[0.0; 3]; grid.bins],
             node_work: vec![0.0; n],
             node_impulse: vec![0.0; n],
             node_contact_time: vec![0.0; n],
@@ -369,14 +372,16 @@ impl WearAccumulator {
             }
             self.node_work[i] += work;
             let (wf, r) = (node.tubing_wear_factor, node.radius);
+            let body = body_index(node.body);
             let sector = self.grid.sector_of(angle);
             let start = md - v * dt;
-            self.deposit(start.min(md), start.max(md), work, sector, wf, r);
+            self.deposit(start.min(md), start.max(md), work, sector, (wf, r, body));
         }
     }
 
     /// Spread `work` evenly over the MD interval `[lo, hi]`.
-    fn deposit(&mut self, lo: f64, hi: f64, work: f64, sector: usize, wf: f64, r: f64) {
+    /// `pair` = (tubing wear factor, body radius, body index).
+    fn deposit(&mut self, lo: f64, hi: f64, work: f64, sector: usize, pair: (f64, f64, usize)) {
         let bl = self.grid.bin_length;
         let span = hi - lo;
         // Bin indices as integers, clamped to one bin beyond either end of the grid (anything
@@ -385,19 +390,25 @@ impl WearAccumulator {
         let first = (lo / bl).floor().clamp(-1.0, limit) as i64;
         let last = (hi / bl).floor().clamp(-1.0, limit) as i64;
         if span <= 1e-12 * bl || first == last {
-            self.deposit_bin(first, work, sector, wf, r);
+            self.deposit_bin(first, work, sector, pair);
             return;
         }
         for k in first..=last {
             let a = lo.max(k as f64 * bl);
             let b = hi.min((k + 1) as f64 * bl);
             if b > a {
-                self.deposit_bin(k, work * (b - a) / span, sector, wf, r);
+                self.deposit_bin(k, work * (b - a) / span, sector, pair);
             }
         }
     }
 
-    fn deposit_bin(&mut self, bin: i64, work: f64, sector: usize, wf: f64, r: f64) {
+    fn deposit_bin(
+        &mut self,
+        bin: i64,
+        work: f64,
+        sector: usize,
+        (wf, r, body): (f64, f64, usize),
+    ) {
         if bin < 0 || bin >= self.grid.bins as i64 {
             self.work_outside_grid += work;
             return;
@@ -407,6 +418,133 @@ impl WearAccumulator {
         self.cell_energy[c] += work;
         self.cell_area[c] += area;
         self.cell_area_radius[c] += area * r;
+        self.bin_area_by_body[bin as usize][body] += area;
+    }
+
+    /// Scale from observed work to one operating year.
+    fn year_scale(&self, simulated_time: f64) -> f64 {
+        let time = if simulated_time > 0.0 && simulated_time.is_finite() {
+            simulated_time
+        } else {
+            self.observed_time
+        };
+        let operating = life::SECONDS_PER_YEAR * self.settings.runtime_fraction;
+        if time > 0.0 {
+            operating / time
+        } else {
+            0.0
+        }
+    }
+
+    fn allowed_depth(&self) -> f64 {
+        self.settings.allowed_wall_loss
+            * life::wall_thickness(self.tubing.inner_diameter, self.tubing.outer_diameter)
+    }
+
+    /// Groove radius and the worst window of sectors of bin `k` (total area `area`, area x
+    /// radius `area_r`): (radius, window area, first sector, width in sectors).
+    fn groove_window(
+        &self,
+        k: usize,
+        area: f64,
+        area_r: f64,
+        allowed_depth: f64,
+    ) -> (f64, f64, usize, usize) {
+        let ns = self.grid.sectors;
+        let bore_radius = 0.5 * self.tubing.inner_diameter;
+        let r_g = area_r / area;
+        let phi = crescent::groove_half_angle(r_g, bore_radius, allowed_depth);
+        let width = ((2.0 * phi / self.grid.sector_width()).ceil() as usize).clamp(1, ns);
+        let cells = &self.cell_area[k * ns..(k + 1) * ns];
+        // Sliding circular window; the best one is summed afresh at the end.
+        let (mut best, mut best_start) = (-1.0, 0);
+        let mut running: f64 = cells[..width].iter().sum();
+        for start in 0..ns {
+            if start > 0 {
+                running += cells[(start + width - 1) % ns] - cells[start - 1];
+            }
+            if running > best {
+                best = running;
+                best_start = start;
+            }
+        }
+        let best: f64 = (0..width).map(|m| cells[(best_start + m) % ns]).sum();
+        (r_g, best, best_start, width)
+    }
+
+    /// The wear of MD bin `k` (see [`WearAccumulator::finish`] for the rules).
+    fn bin_wear(&self, k: usize, scale: f64, allowed_depth: f64) -> BinWear {
+        let grid = &self.grid;
+        let ns = grid.sectors;
+        let bore_radius = 0.5 * self.tubing.inner_diameter;
+        let row = k * ns..(k + 1) * ns;
+        let energy: f64 = self.cell_energy[row.clone()].iter().sum();
+        let area: f64 = self.cell_area[row.clone()].iter().sum();
+        let area_r: f64 = self.cell_area_radius[row.clone()].iter().sum();
+        let md = grid.bin_center(k);
+        if area <= 0.0 {
+            return BinWear {
+                md,
+                energy_per_year: energy * scale,
+                area_per_year: 0.0,
+                angle_from_high_side: 0.0,
+                groove_radius: 0.0,
+                dominant_body: None,
+                depth_after_one_year: 0.0,
+                life_years: None,
+            };
+        }
+        let (r_g, best, best_start, width) = self.groove_window(k, area, area_r, allowed_depth);
+        let cells = &self.cell_area[row];
+        let (mut cx, mut cy) = (0.0, 0.0);
+        for m in 0..width {
+            let j = (best_start + m) % ns;
+            let a = grid.sector_center(j);
+            cx += cells[j] * a.cos();
+            cy += cells[j] * a.sin();
+        }
+        let angle = cy.atan2(cx).rem_euclid(2.0 * PI);
+        let rate = best * scale;
+        let allowed_area = crescent::groove_area(r_g, bore_radius, allowed_depth);
+        BinWear {
+            md,
+            energy_per_year: energy * scale,
+            area_per_year: rate,
+            angle_from_high_side: angle,
+            groove_radius: r_g,
+            dominant_body: dominant_body(&self.bin_area_by_body[k]),
+            depth_after_one_year: crescent::groove_depth(r_g, bore_radius, rate),
+            life_years: if rate > 0.0 {
+                Some(allowed_area / rate)
+            } else {
+                None
+            },
+        }
+    }
+
+    /// The deepest groove after `years` operating years at the wear rate observed so far, and
+    /// its MD: `(depth m, md m)`, `(0, 0)` without wear. Cheaper than [`WearAccumulator::finish`]
+    /// (no per-node results, no copies of the cell maps): for live outputs (FMU).
+    pub fn deepest_groove_after(&self, years: f64, simulated_time: f64) -> (f64, f64) {
+        let scale = self.year_scale(simulated_time);
+        let allowed = self.allowed_depth();
+        let bore_radius = 0.5 * self.tubing.inner_diameter;
+        let ns = self.grid.sectors;
+        let mut best = (0.0, 0.0);
+        for k in 0..self.grid.bins {
+            if self.bin_area_by_body[k].iter().all(|a| *a <= 0.0) {
+                continue;
+            }
+            let row = k * ns..(k + 1) * ns;
+            let area: f64 = self.cell_area[row.clone()].iter().sum();
+            let area_r: f64 = self.cell_area_radius[row].iter().sum();
+            let (r_g, window, _, _) = self.groove_window(k, area, area_r, allowed);
+            let d = crescent::groove_depth(r_g, bore_radius, window * scale * years.max(0.0));
+            if d > best.0 {
+                best = (d, self.grid.bin_center(k));
+            }
+        }
+        best
     }
 
     /// Turn the accumulated work into wear rates, groove depths and lives.
@@ -438,67 +576,14 @@ impl WearAccumulator {
             self.observed_time
         };
         let operating = life::SECONDS_PER_YEAR * self.settings.runtime_fraction;
-        let scale = if time > 0.0 { operating / time } else { 0.0 };
+        let scale = self.year_scale(simulated_time);
         let bore_radius = 0.5 * self.tubing.inner_diameter;
         let wall = life::wall_thickness(self.tubing.inner_diameter, self.tubing.outer_diameter);
-        let allowed_depth = self.settings.allowed_wall_loss * wall;
-        let ns = grid.sectors;
+        let allowed_depth = self.allowed_depth();
 
-        let mut bins = Vec::with_capacity(grid.bins);
-        for k in 0..grid.bins {
-            let row = k * ns..(k + 1) * ns;
-            let energy: f64 = self.cell_energy[row.clone()].iter().sum();
-            let area: f64 = self.cell_area[row.clone()].iter().sum();
-            let area_r: f64 = self.cell_area_radius[row.clone()].iter().sum();
-            let md = grid.bin_center(k);
-            if area <= 0.0 {
-                bins.push(BinWear {
-                    md,
-                    energy_per_year: energy * scale,
-                    area_per_year: 0.0,
-                    angle_from_high_side: 0.0,
-                    groove_radius: 0.0,
-                    depth_after_one_year: 0.0,
-                    life_years: None,
-                });
-                continue;
-            }
-            let r_g = area_r / area;
-            let phi = crescent::groove_half_angle(r_g, bore_radius, allowed_depth);
-            let width = ((2.0 * phi / grid.sector_width()).ceil() as usize).clamp(1, ns);
-            let cells = &self.cell_area[row];
-            let (mut best, mut best_start) = (-1.0, 0);
-            for start in 0..ns {
-                let s: f64 = (0..width).map(|m| cells[(start + m) % ns]).sum();
-                if s > best {
-                    best = s;
-                    best_start = start;
-                }
-            }
-            let (mut cx, mut cy) = (0.0, 0.0);
-            for m in 0..width {
-                let j = (best_start + m) % ns;
-                let a = grid.sector_center(j);
-                cx += cells[j] * a.cos();
-                cy += cells[j] * a.sin();
-            }
-            let angle = cy.atan2(cx).rem_euclid(2.0 * PI);
-            let rate = best * scale;
-            let allowed_area = crescent::groove_area(r_g, bore_radius, allowed_depth);
-            bins.push(BinWear {
-                md,
-                energy_per_year: energy * scale,
-                area_per_year: rate,
-                angle_from_high_side: angle,
-                groove_radius: r_g,
-                depth_after_one_year: crescent::groove_depth(r_g, bore_radius, rate),
-                life_years: if rate > 0.0 {
-                    Some(allowed_area / rate)
-                } else {
-                    None
-                },
-            });
-        }
+        let bins: Vec<BinWear> = (0..grid.bins)
+            .map(|k| self.bin_wear(k, scale, allowed_depth))
+            .collect();
 
         let cycles_scale = if time > 0.0 { 1.0 / time } else { 0.0 };
         let nodes = self
@@ -559,6 +644,7 @@ impl WearAccumulator {
                 life_years: b.life_years.unwrap_or(f64::INFINITY),
                 depth_after_one_year: b.depth_after_one_year,
                 groove_radius: b.groove_radius,
+                body: b.dominant_body,
                 burst_pressure_new: life::barlow_burst_pressure(y, wall, od),
                 burst_pressure_after_one_year: life::barlow_burst_pressure(
                     y,
@@ -593,6 +679,23 @@ impl WearAccumulator {
             steps: self.steps,
         }
     }
+}
+
+fn body_index(body: ContactBody) -> usize {
+    match body {
+        ContactBody::Rod => 0,
+        ContactBody::Coupling => 1,
+        ContactBody::Guide => 2,
+    }
+}
+
+fn dominant_body(area: &[f64; 3]) -> Option<ContactBody> {
+    let bodies = [ContactBody::Rod, ContactBody::Coupling, ContactBody::Guide];
+    let (k, a) = area.iter().enumerate().fold(
+        (0, 0.0),
+        |best, (k, &a)| if a > best.1 { (k, a) } else { best },
+    );
+    (a > 0.0).then_some(bodies[k])
 }
 
 /// Check the wear settings (the well parser checks them too, with file and line).
@@ -641,6 +744,8 @@ pub struct BinWear {
     pub angle_from_high_side: f64,
     /// Radius of the body that cuts the groove (area-weighted), m. 0 without wear.
     pub groove_radius: f64,
+    /// The kind of body that removed the most tubing here. None without wear.
+    pub dominant_body: Option<ContactBody>,
     /// Groove depth after one operating year, m.
     pub depth_after_one_year: f64,
     /// Years until the groove reaches the allowed depth. None: no wear here.
@@ -704,6 +809,8 @@ pub struct CriticalDepth {
     pub depth_after_one_year: f64,
     /// Groove radius, m.
     pub groove_radius: f64,
+    /// The kind of body that wore it most.
+    pub body: Option<ContactBody>,
     /// Barlow burst pressure of the new tubing, Pa.
     pub burst_pressure_new: f64,
     /// Barlow burst pressure with the wall left after one year, Pa.

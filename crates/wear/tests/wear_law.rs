@@ -127,6 +127,19 @@ fn constant_side_load_over_known_stroke_matches_closed_form_depth_and_life() {
         1e-3,
     );
     let res = acc.finish(time);
+    // The cheap live query agrees with the full result.
+    for years in [0.5, 1.0, 3.0] {
+        let (d, md) = acc.deepest_groove_after(years, time);
+        let (k, best) = res
+            .depths_after(years)
+            .into_iter()
+            .enumerate()
+            .fold((0, 0.0), |b, (k, d)| if d > b.1 { (k, d) } else { b });
+        assert!(
+            (d - best).abs() <= 1e-15 && (md - res.bins[k].md).abs() < 1e-12,
+            "{years}: {d} at {md} vs {best}"
+        );
+    }
     // Each pass of the coupling deposits F = q L per metre of tubing: 2 F per metre per cycle,
     // whatever the speed profile. Area per year = WF x 2F x cycles per year.
     let cycles_per_year = SECONDS_PER_YEAR * s.runtime_fraction / period;
@@ -150,6 +163,7 @@ fn constant_side_load_over_known_stroke_matches_closed_form_depth_and_life() {
         let l = b.life_years.unwrap();
         assert!((l - life).abs() / life < 1e-4, "life {l} vs {life}");
         assert!((b.angle_from_high_side - PI).abs() < PI / 36.0 + 1e-12);
+        assert_eq!(b.dominant_body, Some(ContactBody::Coupling));
     }
     // Nothing outside the swept interval but the O(dt^2) overshoot of the step's swept
     // interval [md - v dt, md] at the turning points.
