@@ -415,42 +415,52 @@ pub fn run_with(
     // Axial samples of the cycle on the longitudinal grid: the cycle is sampled every
     // `sample_dt` and interpolated linearly in between.
     let n = mesh.len();
-    let samples = 400usize.max((period / 0.01).ceil() as usize);
+    // The cycle is sampled every `sample_dt` (5 ms, the longitudinal record interval) and
+    // interpolated linearly in between; samples are fetched as the run goes (no table of
+    // nodal forces is kept). A first pass gathers the longitudinal cycle and the largest
+    // tension (for the stability limit), and the cycle-mean force for model 3.
+    let samples = 400usize.max((period / 0.005).ceil() as usize);
     let sample_dt = period / samples as f64;
     let mut lon = LongitudinalCycle {
         period_s: period,
         ..Default::default()
     };
-    let mut table: Vec<NodalAxial> = Vec::with_capacity(samples + 1);
     let mut env_min: Vec<f64> = Vec::new();
     let mut env_max: Vec<f64> = Vec::new();
     let mut env_sum: Vec<f64> = Vec::new();
-    for k in 0..=samples {
+    let mut nodal = NodalAxial::zeros(n, 0.0);
+    let mut nodal_mean = vec![0.0; n];
+    let mut max_tension: f64 = 0.0;
+    let mut initial = NodalAxial::zeros(n, 0.0);
+    for k in 0..samples {
         let t = k as f64 * sample_dt;
         let snap = cycle.snapshot(t);
-        if k < samples {
-            lon.time_s.push(t);
-            lon.polished_rod_position_m.push(snap.polished_rod_position);
-            lon.polished_rod_load_n.push(snap.polished_rod_load);
-            lon.pump_position_m.push(snap.pump_position);
-            lon.pump_load_n.push(snap.pump_load);
-            if env_min.is_empty() {
-                lon.x_m = snap.x.clone();
-                env_min = snap.effective_force.clone();
-                env_max = snap.effective_force.clone();
-                env_sum = vec![0.0; snap.effective_force.len()];
-            }
-            for (j, &f) in snap.effective_force.iter().enumerate().take(env_sum.len()) {
-                env_min[j] = env_min[j].min(f);
-                env_max[j] = env_max[j].max(f);
-                env_sum[j] += f / samples as f64;
-            }
+        lon.time_s.push(t);
+        lon.polished_rod_position_m.push(snap.polished_rod_position);
+        lon.polished_rod_load_n.push(snap.polished_rod_load);
+        lon.pump_position_m.push(snap.pump_position);
+        lon.pump_load_n.push(snap.pump_load);
+        if env_min.is_empty() {
+            lon.x_m = snap.x.clone();
+            env_min = snap.effective_force.clone();
+            env_max = snap.effective_force.clone();
+            env_sum = vec![0.0; snap.effective_force.len()];
         }
-        let mut a = NodalAxial::zeros(n, t);
-        a.fill_from_snapshot(&snap, &mesh);
-        a.time = t;
-        table.push(a);
-        if k % 50 == 0 {
+        for (j, &f) in snap.effective_force.iter().enumerate().take(env_sum.len()) {
+            env_min[j] = env_min[j].min(f);
+            env_max[j] = env_max[j].max(f);
+            env_sum[j] += f / samples as f64;
+        }
+        nodal.fill_from_snapshot(&snap, &mesh);
+        nodal.time = t;
+        for (m, &f) in nodal_mean.iter_mut().zip(&nodal.force) {
+            *m += f / samples as f64;
+            max_tension = max_tension.max(f);
+        }
+        if k == 0 {
+            initial.copy_from(&nodal);
+        }
+        if k % 100 == 0 {
             progress(Progress {
                 phase: "longitudinal",
                 fraction: k as f64 / samples as f64,
@@ -460,21 +470,11 @@ pub fn run_with(
     lon.min_effective_force_n = env_min;
     lon.max_effective_force_n = env_max;
     lon.mean_effective_force_n = env_sum;
-    let max_tension = table
-        .iter()
-        .flat_map(|a| a.force.iter().copied())
-        .fold(0.0, f64::max);
 
-    let mut solver = TransverseSolver::new(mesh.clone(), geometry, params, &table[0])?;
+    let mut solver = TransverseSolver::new(mesh.clone(), geometry, params, &initial)?;
     if model == TransverseModel::Three {
         // Eq. (19): a time-independent axial force, the cycle mean of the effective force.
-        let mut mean = vec![0.0; n];
-        for a in &table[..samples] {
-            for (m, f) in mean.iter_mut().zip(&a.force) {
-                *m += f / samples as f64;
-            }
-        }
-        solver.set_static_force(mean)?;
+        solver.set_static_force(nodal_mean)?;
     }
     let dt_stable = solver.stable_time_step(max_tension);
     let dt = match opts.time_step.or(well.transverse.time_step) {
@@ -521,13 +521,12 @@ pub fn run_with(
 
     let started = Instant::now();
     let total_samples = opts.cycles as usize * samples;
-    let mut end = table[0].clone();
+    let mut end = initial.clone();
     let mut err: Option<SimError> = None;
     for k in 1..=total_samples {
-        let idx = k % samples;
-        let idx = if idx == 0 { samples } else { idx };
-        end.copy_from(&table[idx]);
-        end.time = k as f64 * sample_dt;
+        let t = k as f64 * sample_dt;
+        end.fill_from_snapshot(&cycle.snapshot(t.rem_euclid(period)), &mesh);
+        end.time = t;
         if k == (opts.cycles as usize - 1) * samples + 1 {
             impacts_before_rec = solver.impacts();
         }

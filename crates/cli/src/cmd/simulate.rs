@@ -173,8 +173,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if results.len() > 1 {
         out.write("contact_force_models.svg", models_plot(&results))?;
     }
+    // The comparison also shows the literal eq. (30) (contact rule "paper"), the rule the
+    // seed's tables were made with.
+    let literal =
+        if args.paper_comparison.is_some() && contact_rule != Some(ContactForceRule::Paper) {
+            let mut v = Vec::new();
+            for &model in &models {
+                let o = SimOptions {
+                    model: Some(model),
+                    contact_rule: Some(ContactForceRule::Paper),
+                    wear: false,
+                    ..opts.clone()
+                };
+                v.push(rodwear_sim::run(&well, &o, &mut |_| {}).map_err(failed)?);
+            }
+            Some(v)
+        } else {
+            None
+        };
     let comparison_text = match (&args.paper_comparison, &comparison) {
-        (Some(_), Some(c)) => Some(paper_comparison(args, &results, c)),
+        (Some(_), Some(c)) => Some(paper_comparison(args, &results, c, literal.as_deref())),
         _ => None,
     };
     for path in out.commit()? {
@@ -585,7 +603,12 @@ fn opt(v: f64, digits: usize) -> String {
     }
 }
 
-fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> String {
+fn paper_comparison(
+    args: &Args,
+    results: &[RunResult],
+    c: &ModelComparison,
+    literal: Option<&[RunResult]>,
+) -> String {
     let mut s = String::new();
     let cmd = format!(
         "rodwear simulate {} --model all --cycles {}{}{}{} --paper-comparison {} --out {}",
@@ -642,6 +665,9 @@ fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> 
             seed.0, t.mean_force_n_per_m, seed.3, t.max_force_n_per_m, seed.1, t.max_x_m, t.max_body.as_str(), seed.2, seed_time(t.max_time_s, r.period_s)
         );
     }
+    if let Some(lit) = literal {
+        literal_table(&mut s, lit);
+    }
     let _ = writeln!(
         s,
         "\n## Table 3: contact force at 3 s and 9 s by node type\n"
@@ -691,6 +717,38 @@ fn paper_comparison(args: &Args, results: &[RunResult], c: &ModelComparison) -> 
     let _ = writeln!(s, "\n## Findings\n");
     s.push_str(&findings(results));
     s
+}
+
+/// Table 1 with the literal eq. (30).
+fn literal_table(s: &mut String, lit: &[RunResult]) {
+    let lc = compare(lit);
+    let _ = writeln!(s, "\nThe same with the seed's literal eq. (30), F_t = F_s + F_n (`--contact-rule paper`: every step that ends on the wall is a collision and F_n is added; physics.md erratum 7 — it double counts the carried load, 2.00x on the inclined-section test):\n");
+    let _ = writeln!(s, "| model | mean N/m (seed) | mean N/m (ours, eq. 30) | max N/m (seed) | max N/m (ours, eq. 30) | at m (ours) | time s (ours, seed axis) | std vs model 1 (seed) | (ours) |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    for r in lit {
+        let m = r.model.number() as usize;
+        let seed = SEED_TABLE1[m - 1];
+        let (seed_std, our_std) = if m == 1 {
+            ("—".to_string(), "—".to_string())
+        } else {
+            let d = lc.differences.iter().find(|d| d.model as usize == m);
+            (
+                opt(SEED_TABLE1_STD[m - 2], 2),
+                d.map(|d| opt(d.cycle_std_n_per_m, 2)).unwrap_or_default(),
+            )
+        };
+        let t = &r.cycle_table;
+        let _ = writeln!(
+            s,
+            "| {m} | {:.2} | {:.2} | {:.1} | {:.1} | {:.1} | {:.3} | {seed_std} | {our_std} |",
+            seed.0,
+            t.mean_force_n_per_m,
+            seed.3,
+            t.max_force_n_per_m,
+            t.max_x_m,
+            seed_time(t.max_time_s, r.period_s)
+        );
+    }
 }
 
 /// The seed's qualitative findings, each checked on our results.
@@ -778,5 +836,15 @@ fn findings(results: &[RunResult]) -> String {
             r3.cycle_table.max_force_n_per_m / r1.cycle_table.max_force_n_per_m.max(1e-12),
             r3.cycle_table.mean_force_n_per_m, r1.cycle_table.mean_force_n_per_m);
     }
+    if let (Some(r1), Some(r2)) = (get(1), get(2)) {
+        let _ = writeln!(s, "- Model 2 against model 1: means {:.2} vs {:.2} N/m, max {:.1} vs {:.1} N/m. The seed: model 2 close to model 1 on average (14.99 vs 14.91), different instant by instant (std of the difference 17.72 N/m; ours in Table 1).",
+            r2.cycle_table.mean_force_n_per_m, r1.cycle_table.mean_force_n_per_m,
+            r2.cycle_table.max_force_n_per_m, r1.cycle_table.max_force_n_per_m);
+    }
+    let _ = writeln!(s, "\n## Where ours differs, and why\n");
+    let _ = writeln!(s, "- Where the maximum sits: our reconstructed survey (wells/paper-example/README.md) is vertical to 350 m and builds at 6 deg/30 m from there, so the hole curvature jumps at 350 m and the largest `F k` lands on the first couplings below the kick-off (about 360 m); the seed's trajectory is only a figure and its first deviation section peaks near 400 m. Both are in the first deviation section.");
+    let _ = writeln!(s, "- How large the maximum is: it sits where the tension is highest (the top of the string at the start of the upstroke, when the fluid load is picked up) and scales with the curvature at the kick-off, which the reconstruction does not know; the seed's own number also depends on its eq. (30), which double counts (erratum 7; with `--contact-rule paper` ours roughly doubles).");
+    let _ = writeln!(s, "- Standard deviations of the difference between models: ours are computed from the contact force of every node sampled {} times per cycle (the seed does not say how it sampled).", get(1).map(|r| r.contact_map.times_s.len()).unwrap_or(0));
+    let _ = writeln!(s, "- Model 1 against model 2: in ours the borehole excitation from the axial motion (eq. 16) changes little because the string slides through a smooth hole; the seed also finds the two close on average.");
     s
 }
