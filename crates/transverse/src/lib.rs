@@ -10,6 +10,7 @@
 //! - [`solver`]: right-hand side (eqs. 9, 13, 14 / 17, 18 / 19, 20), RK4 and the restraint
 //!   (eqs. 23-30 with errata 3, 4, 7);
 //! - [`stats`]: observers and the statistics of the seed's Tables 1-4.
+//!
 //! The loop that feeds axial loading and observers lives in rodwear-sim.
 //!
 //! # The equations in the Bishop frame (erratum 5)
