@@ -258,6 +258,32 @@ impl Simulation {
 
     /// The current outputs.
     pub fn outputs(&self) -> Outputs {
+        Outputs {
+            max_tubing_wear_depth_m: self.tubing_wear_depth(),
+            ..self.outputs_without_wear()
+        }
+    }
+
+    /// [`Outputs::max_tubing_wear_depth_m`] alone: the expensive part of [`Self::outputs`]
+    /// (it finishes the wear accumulator over every tubing cell).
+    pub fn tubing_wear_depth(&self) -> f64 {
+        self.wear
+            .as_ref()
+            .filter(|w| w.observed_time() > 0.0)
+            .map(|w| {
+                w.finish(self.time)
+                    .bins
+                    .iter()
+                    .map(|b| b.depth_after_one_year)
+                    .fold(0.0, f64::max)
+            })
+            .unwrap_or(0.0)
+    }
+
+    /// The current outputs except the wear projection (`max_tubing_wear_depth_m` is 0): cheap
+    /// enough for every communication step of the FMU, which reads the wear depth with
+    /// [`Self::tubing_wear_depth`] only when a master asks for it.
+    pub fn outputs_without_wear(&self) -> Outputs {
         let f = self.solver.frame();
         let nodes = self.solver.mesh().nodes();
         let mut max = (0.0, 0.0);
@@ -280,18 +306,6 @@ impl Simulation {
                 binned[b] = binned[b].max(q);
             }
         }
-        let wear_depth = self
-            .wear
-            .as_ref()
-            .filter(|w| w.observed_time() > 0.0)
-            .map(|w| {
-                w.finish(self.time)
-                    .bins
-                    .iter()
-                    .map(|b| b.depth_after_one_year)
-                    .fold(0.0, f64::max)
-            })
-            .unwrap_or(0.0);
         Outputs {
             time_s: self.time,
             polished_rod_position_m: self.snapshot.polished_rod_position,
@@ -300,7 +314,7 @@ impl Simulation {
             max_contact_force_n_per_m: max.0,
             max_contact_md_m: max.1,
             couplings_in_contact: couplings,
-            max_tubing_wear_depth_m: wear_depth,
+            max_tubing_wear_depth_m: 0.0,
             bin_bottom_md_m: (1..=bins).map(|k| k as f64 * bin_len).collect(),
             contact_force_bins_n_per_m: binned,
         }
