@@ -146,6 +146,8 @@ pub fn run_batch<R: Runner>(
             message: e.to_string(),
         }
     };
+    // Manifest-level checks first: a bad manifest leaves no trace in `out`.
+    runner.check(manifest).map_err(BatchError::Input)?;
     fs::create_dir_all(out).map_err(io(out))?;
     let _lock = OutLock::take(out)?;
     let staging = out.join(".staging");
@@ -159,7 +161,6 @@ pub fn run_batch<R: Runner>(
     }
     fs::create_dir_all(&runs_dir).map_err(io(&runs_dir))?;
 
-    runner.check(manifest).map_err(BatchError::Input)?;
     let specs = manifest.shard(options.shard);
     observer.started(manifest.runs.len(), specs.len(), options.jobs.max(1));
     let pool = rayon::ThreadPoolBuilder::new()

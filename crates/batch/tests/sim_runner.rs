@@ -116,5 +116,8 @@ fn doubling_the_wear_factors_halves_the_life_and_changes_nothing_else() {
         base.peak_polished_rod_load_n.to_bits(),
         soft.peak_polished_rod_load_n.to_bits()
     );
-    assert_eq!(base.max_side_load_n.to_bits(), soft.max_side_load_n.to_bits());
+    assert_eq!(
+        base.max_side_load_n.to_bits(),
+        soft.max_side_load_n.to_bits()
+    );
 }

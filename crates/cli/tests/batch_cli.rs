@@ -345,8 +345,7 @@ fn manifest_errors_stop_the_batch_with_file_and_line() {
         assert_eq!(r.status.code(), Some(2), "{manifest}\n{}", text(&r));
         let err = String::from_utf8_lossy(&r.stderr);
         assert!(err.contains(expect), "{manifest}\n{err}");
-        assert!(!out.join("batch.csv").exists());
-        assert_eq!(count_done(&out), 0);
+        assert!(!out.exists(), "a bad manifest writes nothing");
     }
     let r = run(&["batch", "x.toml", "--shard", "4/3"]);
     assert_eq!(r.status.code(), Some(2));
