@@ -35,6 +35,10 @@ pub struct TransverseParams {
     pub impact_speed_floor: f64,
     /// A node found this many clearances from the axis in one step has diverged. Default 10.
     pub divergence_factor: f64,
+    /// A transverse speed above this has diverged (the wall bounds real ones to well under
+    /// 1 m/s; a blow-up kept inside the tubing by the restraint still shows here), m/s.
+    /// Default 50 m/s.
+    pub divergence_speed: f64,
 }
 
 impl TransverseParams {
@@ -100,6 +104,7 @@ impl Default for TransverseParams {
             safety: 0.9,
             impact_speed_floor: 1e-3,
             divergence_factor: 10.0,
+            divergence_speed: 50.0,
         }
     }
 }
@@ -750,6 +755,10 @@ impl TransverseSolver {
             }
             if r > self.params.divergence_factor * c {
                 return Err(self.diverged(i, "displacement far beyond the clearance"));
+            }
+            let vmax = self.params.divergence_speed;
+            if vu * vu + vw * vw > vmax * vmax {
+                return Err(self.diverged(i, "transverse speed beyond any physical value"));
             }
             self.distance[i] = r;
             if r < c {

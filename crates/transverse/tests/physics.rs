@@ -561,3 +561,88 @@ fn bishop_form_equals_the_frenet_form_on_a_helix_and_a_planar_curve() {
         assert!(worst / scale < 1e-3);
     }
 }
+
+/// Eq. (16): in model 1 the hole's geometry under rod point x is at s_w = x - (S - u_s), so
+/// a bend fixed in the hole loads rod points shifted by the polished-rod displacement.
+#[test]
+fn model_1_geometry_follows_the_polished_rod() {
+    let len = 100.0;
+    let stroke = 6.0;
+    // A smooth bend between MD 40 and 60 m.
+    let bend = |md: f64| {
+        if (40.0..=60.0).contains(&md) {
+            0.004 * (std::f64::consts::PI * (md - 40.0) / 20.0).sin().powi(2)
+        } else {
+            0.0
+        }
+    };
+    let geometry = GeometryTable::from_fn(0.0, len, 0.05, |md| GeometrySample {
+        k1: bend(md),
+        ..Default::default()
+    })
+    .unwrap();
+    let centroid = |u_s: f64| {
+        let mesh = Mesh::uniform(len, 200, RHO_A, EI, 0.02, 0.0);
+        let n = mesh.len();
+        let mut p = params(TransverseModel::One, 30.0);
+        p.stroke = stroke;
+        let init = NodalAxial::uniform(n, 0.0, u_s, 3e4);
+        let mut s = TransverseSolver::new(mesh, geometry.clone(), p, &init).unwrap();
+        let dt = s.stable_time_step(3e4);
+        let mut end = init.clone();
+        let (mut fx, mut f) = (0.0, 0.0);
+        let steps = (3.0 / dt) as usize;
+        for k in 1..=steps {
+            end.time = k as f64 * dt;
+            s.step(&end).unwrap();
+            if k > steps / 2 {
+                let fr = s.frame();
+                for i in 0..n {
+                    fx += fr.force_per_length[i] * fr.x[i];
+                    f += fr.force_per_length[i];
+                }
+            }
+        }
+        fx / f
+    };
+    let (a, b) = (centroid(0.0), centroid(stroke));
+    let shift = a - b;
+    println!("contact-force centroid at u_s = 0: x = {a:.4} m; at u_s = S: x = {b:.4} m; shift {shift:.4} m vs S - u_s change {stroke} m");
+    assert!((shift - stroke).abs() < 0.05);
+    // And it sits under the bend: x = md + S - u_s.
+    assert!((b - 50.0).abs() < 0.5 && (a - 56.0).abs() < 0.5);
+}
+
+#[test]
+fn a_step_beyond_the_stability_limit_diverges_with_an_error_naming_node_and_time() {
+    let len = 10.0;
+    let mesh = Mesh::uniform(len, 40, RHO_A, EI, 0.02, 0.0);
+    let mut s = solver(mesh, straight(len), params(TransverseModel::Two, 0.0), 1e4);
+    let n = s.mesh().len();
+    let x: Vec<f64> = s.mesh().nodes().iter().map(|p| p.x).collect();
+    let (u, w) = smooth_state(&x, len, 1e-6);
+    let z = vec![0.0; n];
+    s.set_state(&u, &w, &z, &z);
+    let dt = 3.0 * s.stable_time_step(1e4);
+    let mut end = NodalAxial::uniform(n, 0.0, 0.0, 1e4);
+    let mut result = Ok(());
+    for k in 1..=10_000 {
+        end.time = k as f64 * dt;
+        result = s.step(&end);
+        if result.is_err() {
+            break;
+        }
+    }
+    let err = result.expect_err("an unstable step must blow up");
+    println!("{err}");
+    match err {
+        rodwear_transverse::TransverseError::Diverged {
+            node, x_m, time_s, ..
+        } => {
+            assert!(node > 0 && node < n - 1);
+            assert!((x_m - x[node]).abs() < 1e-12);
+            assert!(time_s > 0.0);
+        }
+        other => panic!("unexpected {other}"),
+    }
+}
