@@ -7,7 +7,7 @@
 //!   [`Runner`], one staged-then-renamed folder per run with a completion marker holding the
 //!   SHA-256 of the run's resolved inputs; a re-run reuses unchanged complete runs, so an
 //!   interrupted batch resumes. Writes batch.csv / batch.json atomically ([`table`]).
-//! - [`merge`]: joins the batch.csv files of a manifest's shards (Slurm arrays, Kubernetes
+//! - [`merge()`]: joins the batch.csv files of a manifest's shards (Slurm arrays, Kubernetes
 //!   indexed jobs: see `batches/README.md`).
 //! - [`SimRunner`]: the real run, `rodwear_sim` on a well loaded with overrides.
 //!

@@ -257,3 +257,57 @@ pub fn summary_table(records: &[RunRecord], wall_time_s: f64) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runner::RunMetrics;
+
+    fn rec(index: usize, life: f64, status: RunStatus) -> RunRecord {
+        RunRecord {
+            index,
+            id: format!("w{index}"),
+            status,
+            metrics: (status != RunStatus::Failed).then_some(RunMetrics {
+                tubing_life_years: life,
+                critical_md_m: Some(100.0),
+                peak_polished_rod_load_n: 50_000.0,
+                max_side_load_n: 800.0,
+            }),
+            error: (status == RunStatus::Failed).then(|| "boom at node 3".to_string()),
+            wall_time_s: 1.5,
+        }
+    }
+
+    #[test]
+    fn progress_line_counts_and_eta() {
+        let l = progress_line(&rec(4, 2.0, RunStatus::Ok), 5, 120, (4, 1, 0), Some(312.0));
+        assert_eq!(
+            l,
+            "[  5/120] ok      w4 (1.5 s) | 4 ok, 1 failed, 0 skipped | ETA 5 min 12 s"
+        );
+        let l = progress_line(&rec(1, 0.0, RunStatus::Failed), 2, 2, (1, 1, 0), Some(0.0));
+        assert!(l.ends_with("| done\n    boom at node 3"), "{l}");
+        assert_eq!(human_duration(7300.0), "2 h 01 min");
+    }
+
+    #[test]
+    fn long_summaries_show_the_shortest_lives_and_every_failure() {
+        let mut records: Vec<RunRecord> = (0..50)
+            .map(|i| rec(i, 100.0 - i as f64, RunStatus::Ok))
+            .collect();
+        records[7] = rec(7, 0.0, RunStatus::Failed);
+        let s = summary_table(&records, 65.0);
+        assert!(
+            s.starts_with("batch: 50 runs: 49 ok, 1 failed, 0 skipped"),
+            "{s}"
+        );
+        // The 10 shortest lives are runs 41..50 (indices 40..49), plus the failure.
+        for i in 40..50 {
+            assert!(s.contains(&format!("  w{i}  ")), "w{i} missing:\n{s}");
+        }
+        assert!(!s.contains("  w39  "), "{s}");
+        assert!(s.contains("failed: run 8 w7: boom at node 3"), "{s}");
+        assert!(s.contains("11 of 50 runs shown"), "{s}");
+    }
+}
