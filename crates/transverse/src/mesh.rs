@@ -5,7 +5,8 @@
 //! Placement (issue 4): every rod joint carries a coupling node (clearance `R - r_c`), every
 //! rod is cut into `n = round(rod_length / spacing)` equal intervals (so couplings fall on
 //! nodes and the spacing is uniform inside a taper), rod-body nodes have clearance `R - r_r`,
-//! and rod guides are placed on the nearest rod-body node to their nominal position. Spacing
+//! and rod guides are placed on the nearest rod-body node to their nominal position (their
+//! polymer mass lumped there, density [`GUIDE_DENSITY`]). Spacing
 //! changes only at taper changes, where the finite-difference stencils are non-uniform.
 //!
 //! A last rod shorter than half a node spacing (the remainder of a taper length that is not
@@ -18,6 +19,10 @@ use crate::error::TransverseError;
 
 /// Standard gravity, m/s2.
 pub const GRAVITY: f64 = 9.806_65;
+
+/// Density of rod-guide material for the guide's lumped mass, kg/m3 (glass-filled polyamide
+/// and PPS guides are 1.3-1.6 g/cm3; GuideSpec carries no mass).
+pub const GUIDE_DENSITY: f64 = 1400.0;
 
 /// One transverse node.
 #[derive(Debug, Clone, PartialEq)]
@@ -211,12 +216,17 @@ impl Mesh {
             rods: n_rods,
             mass_per_length,
         };
-        mesh.place_guides(guides, big_r)?;
+        mesh.place_guides(guides, big_r, fluid_density)?;
         Ok(mesh)
     }
 
     /// Put guides on the nearest rod-body node of each guided rod.
-    fn place_guides(&mut self, guides: &[GuideSpec], big_r: f64) -> Result<(), TransverseError> {
+    fn place_guides(
+        &mut self,
+        guides: &[GuideSpec],
+        big_r: f64,
+        fluid_density: f64,
+    ) -> Result<(), TransverseError> {
         for g in guides {
             if g.per_rod == 0 {
                 continue;
@@ -251,6 +261,13 @@ impl Mesh {
                             });
                         if let Some(i) = best {
                             let node = &mut self.nodes[i];
+                            // Lumped guide mass: the polymer annulus around the rod.
+                            let volume = std::f64::consts::PI / 4.0
+                                * (g.outer_diameter.powi(2) - (2.0 * node.radius).powi(2)).max(0.0)
+                                * g.length;
+                            node.mass += GUIDE_DENSITY * volume;
+                            node.buoyant_weight +=
+                                (GUIDE_DENSITY - fluid_density) * GRAVITY * volume;
                             node.body = ContactBody::Guide;
                             node.radius = g.outer_diameter / 2.0;
                             node.clearance = big_r - node.radius;
