@@ -18,6 +18,39 @@
 //!   and rod, and the wear result. [`compare`] gives the statistics between models (the
 //!   "standard deviation of the difference with model 1" of the seed's tables).
 //!
+//! ```no_run
+//! use rodwear_sim::{compare, run, Drive, SimOptions, Simulation, TransverseModel};
+//! let well = rodwear_well::load_well(std::path::Path::new("wells/paper-example")).unwrap();
+//!
+//! // Batch / CLI: one model, 2 cycles from rest, statistics of the last.
+//! let opts = SimOptions { model: Some(TransverseModel::One), snapshot_times: vec![3.0],
+//!                         monitor_depths: vec![531.0], ..SimOptions::default() };
+//! let r1 = run(&well, &opts, &mut |p| eprintln!("{} {:.0} %", p.phase, 100.0 * p.fraction)).unwrap();
+//! println!("Table 1: {:?}", r1.cycle_table);
+//! let r3 = run(&well, &SimOptions { model: Some(TransverseModel::Three), ..opts.clone() }, &mut |_| {}).unwrap();
+//! let diff = compare(&[r1, r3]);            // std of the difference with model 1, ...
+//!
+//! // Stepping (FMU): 10 ms communication steps, polished rod driven from outside.
+//! let mut sim = Simulation::new(&well, &SimOptions::default()).unwrap();
+//! sim.step(0.01, Drive::PolishedRod { position_m: 0.001 }).unwrap();
+//! let out = sim.outputs();                  // loads, max contact force and its MD, wear, bins
+//! sim.reset().unwrap();
+//! ```
+//!
+//! Conventions: times in a [`RunResult`] are seconds from the start of the recorded cycle,
+//! which begins at the top of the stroke (eq. 22); node positions `x_m` are rod coordinates
+//! (= MD at the bottom of the stroke, the seed's node positions); contact forces are per
+//! node tributary length (N/m, the seed's unit) and side loads are N. The wear accumulator
+//! receives `force_per_length` with `ContactNode::length` = tributary length, so their product
+//! is the node's contact force (the rodwear-wear contract); the contact rule is the well's
+//! (`physical` by default, physics.md erratum 7).
+//!
+//! Time stepping: [`run`] plays the periodic cycle back in 5 ms samples with a whole number of
+//! RK4 steps per sample, each at most the stability limit
+//! ([`rodwear_transverse::TransverseSolver::stable_time_step`] with the cycle's largest
+//! tension) or the user's `time_step`; [`Simulation::step`] sub-steps each communication step
+//! at the limit for 1.25 x the largest tension seen so far.
+//!
 //! Problem, integrator and driver are kept apart: the equations and RK4 live in
 //! rodwear-transverse ([`rodwear_transverse::TransverseSolver`]), the loop and its observers
 //! live here.
