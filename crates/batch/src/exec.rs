@@ -26,9 +26,10 @@
 use std::fs;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::hash::Sha256;
@@ -176,17 +177,38 @@ pub fn run_batch<R: Runner>(
         trash: &trash,
         runs: &runs_dir,
     };
-    let records: Vec<RunRecord> = pool.install(|| {
-        specs
-            .par_iter()
-            .with_max_len(1)
-            .map(|spec| {
+    // A shared queue in manifest order: each worker takes the next run when it is free
+    // (greedy list scheduling; the imbalance at the end is at most one run), and runs start
+    // in the order a user reads the manifest. Results are stored by position, so the table
+    // does not depend on which worker ran what.
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<RunRecord>>> = specs.iter().map(|_| Mutex::new(None)).collect();
+    let workers = options.jobs.max(1).min(specs.len().max(1));
+    pool.scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|_| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(spec) = specs.get(i) else { break };
                 let record = one_run(runner, spec, &dirs, options.force);
                 observer.finished(&record);
-                record
-            })
-            .collect()
+                if let Ok(mut slot) = slots[i].lock() {
+                    *slot = Some(record);
+                }
+            });
+        }
     });
+    let mut records = Vec::with_capacity(specs.len());
+    for (slot, spec) in slots.into_iter().zip(&specs) {
+        let record = slot
+            .into_inner()
+            .ok()
+            .flatten()
+            .ok_or_else(|| BatchError::Io {
+                path: out.to_path_buf(),
+                message: format!("run {} ({}) produced no record", spec.index + 1, spec.id),
+            })?;
+        records.push(record);
+    }
     let _ = fs::remove_dir_all(&staging);
     let _ = fs::remove_dir_all(&trash);
     write_tables(out, manifest, options.shard, &records)?;

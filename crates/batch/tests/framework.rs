@@ -428,3 +428,27 @@ fn sigkill_part_way_then_rerun_completes_without_corruption_or_duplicates() {
     assert_eq!(resumed, csv_without_timing(&clean.join("batch.csv"), false));
     assert_eq!(resumed.len(), 14, "header + 13 runs, none twice");
 }
+
+#[test]
+fn two_workers_run_two_runs_at_a_time() {
+    // Sleeping runs: the overlap is measured without depending on free CPU time.
+    let t = tempfile::tempdir().unwrap();
+    let m = Manifest::load(&field(t.path())).unwrap(); // 13 runs
+    let time = |jobs: usize| {
+        let t0 = Instant::now();
+        let out = t.path().join(format!("j{jobs}"));
+        run_batch(
+            &m,
+            &FakeRunner::new(60),
+            &out,
+            &opts(jobs, Shard::ALL),
+            &Quiet,
+        )
+        .unwrap();
+        t0.elapsed().as_secs_f64()
+    };
+    let (one, two) = (time(1), time(2));
+    assert!(one >= 13.0 * 0.060, "{one}");
+    // Greedy queue: ceil(13 / 2) = 7 rounds of 60 ms, plus overhead.
+    assert!(two < 0.75 * one, "jobs 1: {one:.3} s, jobs 2: {two:.3} s");
+}
