@@ -157,3 +157,27 @@ fn html_is_self_contained_deterministic_and_small() {
     assert!(csv.lines().next().unwrap().starts_with("md_m,"));
     assert_eq!(csv.lines().count(), input.run.wear.bins.len() + 1);
 }
+
+#[test]
+fn wall_loss_after_y_years_is_the_crescent_of_y_times_the_yearly_area() {
+    // Groove area grows linearly in operating time (clearance fixed): the depths the report
+    // prints after 1 and 3 years, put back through the crescent area, are in ratio 3.
+    let mut input = common::mock_input(false);
+    let one = rodwear_report::summarize(&input);
+    input.options.year = 3.0;
+    let three = rodwear_report::summarize(&input);
+    assert_eq!(one.critical_md_m, three.critical_md_m);
+    let crit = input.run.wear.critical.as_ref().unwrap();
+    let (r, big_r) = (crit.groove_radius, input.run.wear.bore_radius);
+    let a1 =
+        rodwear_wear::crescent::groove_area(r, big_r, one.wall_loss_after_year_mm.unwrap() / 1e3);
+    let a3 =
+        rodwear_wear::crescent::groove_area(r, big_r, three.wall_loss_after_year_mm.unwrap() / 1e3);
+    // Depths are printed to 5 significant digits: area to ~1.5e-4.
+    assert!((a3 / a1 - 3.0).abs() < 1e-3, "{}", a3 / a1);
+    // The life does not depend on the year shown; burst pressure falls with the deeper groove.
+    assert_eq!(one.tubing_life_years, three.tubing_life_years);
+    assert!(
+        three.burst_pressure_after_year_mpa.unwrap() <= one.burst_pressure_after_year_mpa.unwrap()
+    );
+}
