@@ -73,7 +73,10 @@
 //! with mid-interval forces. Weighted by the tributary lengths this operator is symmetric, so
 //! the semi-discrete energy `sum m v^2/2 + L EI u''^2/2 + h F u'^2/2` is conserved exactly
 //! (tested). Second order in space (tested: order 2.00 on clamped-clamped frequencies), RK4
-//! fourth order in time (tested: 3.93-4.00). Node masses: rod body over the tributary length
+//! fourth order in time (tested: 3.93-4.00). At a taper change the node takes the
+//! length-weighted harmonic mean of the two EIs (so its moment is the continuous one) and the
+//! stencils are non-uniform: a stepped clamped-clamped beam converges at order 2.00 to the
+//! exact transfer-matrix frequency (tested). Node masses: rod body over the tributary length
 //! plus the coupling's excess mass; buoyant weight likewise. The `EI k''` term is the second
 //! difference of the nodal `EI k1`, consistent with the bending operator (no separate
 //! trajectory derivative needed, and the rod exactly following the hole is an exact discrete

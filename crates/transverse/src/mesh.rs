@@ -46,7 +46,8 @@ pub struct TransverseNode {
     pub mass: f64,
     /// Buoyant weight of that mass, (rho - rho_l) g V, N (erratum 2: acts along +down).
     pub buoyant_weight: f64,
-    /// Bending stiffness EI at the node (mean of the two sides at a taper change), N m2.
+    /// Bending stiffness EI at the node (length-weighted harmonic mean of the two sides at a
+    /// taper change), N m2.
     pub bending_stiffness: f64,
     /// Index of the taper (0-based) the node belongs to (the upper one at a taper change).
     pub taper: usize,
@@ -186,7 +187,7 @@ impl Mesh {
                 trib += half;
                 mass += tp.density * tp.area() * half;
                 volume += tp.area() * half;
-                ei += tp.elastic_modulus * tp.second_moment() * half;
+                ei += half / (tp.elastic_modulus * tp.second_moment());
                 ei_w += half;
                 mpl = mpl.min(tp.density * tp.area());
             }
@@ -207,7 +208,11 @@ impl Mesh {
                 tp.density
             };
             node.buoyant_weight = (density - fluid_density) * GRAVITY * volume;
-            node.bending_stiffness = if ei_w > 0.0 { ei / ei_w } else { 0.0 };
+            // Length-weighted harmonic mean: the nodal curvature (second difference) averages
+            // the one-sided curvatures M/EI over the half intervals, so this EI makes the
+            // nodal moment equal the continuous M at a taper change (second-order
+            // convergence of a stepped beam, tested; the arithmetic mean stalls at ~3e-4).
+            node.bending_stiffness = if ei > 0.0 { ei_w / ei } else { 0.0 };
             mass_per_length[i] = mpl;
         }
         let mut mesh = Mesh {
@@ -321,6 +326,37 @@ impl Mesh {
             rods: 1,
             mass_per_length: vec![rho_a; n],
         }
+    }
+
+    /// A mesh from nodes given in order of increasing `x` (studies, tests: stepped beams,
+    /// graded spacing). Node masses, weights, stiffnesses and tributary lengths are taken as
+    /// given; the rod-body mass per length for the stability estimate is `mass / tributary`.
+    pub fn from_nodes(nodes: Vec<TransverseNode>) -> Result<Mesh, TransverseError> {
+        if nodes.len() < 3 {
+            return Err(TransverseError::EmptyString {
+                taper: 0,
+                length_m: 0.0,
+            });
+        }
+        let h: Vec<f64> = nodes.windows(2).map(|p| p[1].x - p[0].x).collect();
+        if let Some(i) = h.iter().position(|&v| !(v > 0.0 && v.is_finite())) {
+            return Err(TransverseError::BadParameter {
+                name: "node spacing",
+                value: h[i],
+                expected: "node x strictly increasing",
+            });
+        }
+        let mass_per_length = nodes
+            .iter()
+            .map(|p| p.mass / p.tributary_length.max(f64::MIN_POSITIVE))
+            .collect();
+        let rods = nodes.iter().map(|p| p.rod).max().unwrap_or(1);
+        Ok(Mesh {
+            nodes,
+            h,
+            rods,
+            mass_per_length,
+        })
     }
 
     /// Replace nodes (tests: make one node a coupling, change a clearance).

@@ -646,3 +646,164 @@ fn a_step_beyond_the_stability_limit_diverges_with_an_error_naming_node_and_time
         other => panic!("unexpected {other}"),
     }
 }
+
+/// Non-uniform stencils at a taper change: a clamped-clamped stepped beam (two tapers, the
+/// spacing halving at the step) against the exact transfer-matrix frequency.
+#[test]
+fn stepped_beam_frequency_with_non_uniform_spacing() {
+    // The node at the step carries the length-weighted harmonic mean of EI, as
+    // Mesh::build gives it.
+    for (name, ei_ratio, ra_ratio, refine) in [
+        ("uniform properties, spacing halving at 6 m", 1.0, 1.0, 2),
+        (
+            "EI x0.5 and rho A x0.7 at 6 m, uniform spacing",
+            0.5,
+            0.7,
+            1,
+        ),
+        (
+            "EI x0.5 and rho A x0.7 at 6 m, spacing halving",
+            0.5,
+            0.7,
+            2,
+        ),
+    ] {
+        let errs = stepped_beam(ei_ratio, ra_ratio, refine);
+        for k in 1..errs.len() {
+            let order = (errs[k - 1] / errs[k]).log2();
+            println!(
+                "{name}: rel err {:.2e} -> {:.2e}, order {order:.2}",
+                errs[k - 1],
+                errs[k]
+            );
+            assert!(order > 1.8, "{name}: order {order}");
+        }
+        assert!(errs[errs.len() - 1] < 2e-4);
+    }
+}
+
+fn stepped_beam(ei_ratio: f64, ra_ratio: f64, refine: usize) -> Vec<f64> {
+    use rodwear_transverse::TransverseNode;
+    use rodwear_well::ContactBody;
+    let (l1, l2) = (6.0, 4.0);
+    let (ei1, ei2) = (EI, EI * ei_ratio);
+    let (ra1, ra2) = (RHO_A, RHO_A * ra_ratio);
+    // Exact: Krylov-function transfer matrices for state (w, w', EI w'', EI w''').
+    let transfer = |ei: f64, ra: f64, l: f64, omega: f64, st: [f64; 4]| -> [f64; 4] {
+        let b = (ra * omega * omega / ei).powf(0.25);
+        let x = b * l;
+        let (s, t, u, v) = (
+            0.5 * (x.cosh() + x.cos()),
+            0.5 * (x.sinh() + x.sin()),
+            0.5 * (x.cosh() - x.cos()),
+            0.5 * (x.sinh() - x.sin()),
+        );
+        let [w, wp, m, q] = st;
+        [
+            w * s + wp * t / b + m * u / (ei * b * b) + q * v / (ei * b * b * b),
+            w * b * v + wp * s + m * t / (ei * b) + q * u / (ei * b * b),
+            ei * (w * b * b * u + wp * b * v) + m * s + q * t / b,
+            ei * (w * b * b * b * t + wp * b * b * u) + m * b * v + q * s,
+        ]
+    };
+    let det = |omega: f64| {
+        let a = transfer(
+            ei2,
+            ra2,
+            l2,
+            omega,
+            transfer(ei1, ra1, l1, omega, [0.0, 0.0, 1.0, 0.0]),
+        );
+        let b = transfer(
+            ei2,
+            ra2,
+            l2,
+            omega,
+            transfer(ei1, ra1, l1, omega, [0.0, 0.0, 0.0, 1.0]),
+        );
+        a[0] * b[1] - a[1] * b[0]
+    };
+    let mut lo = 0.5;
+    while det(lo) * det(lo + 0.01) > 0.0 {
+        lo += 0.01;
+    }
+    let mut hi = lo + 0.01;
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if det(mid) * det(lo) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let exact = 0.5 * (lo + hi);
+    let mut errs = Vec::new();
+    for &n1 in &[30usize, 60, 120] {
+        let n2 = refine * n1 * 4 / 6; // `refine` times as many intervals per metre below
+        let (h1, h2) = (l1 / n1 as f64, l2 / n2 as f64);
+        let mut nodes = Vec::new();
+        for i in 0..=n1 + n2 {
+            let (x, trib, mass, ei) = if i < n1 {
+                let trib = if i == 0 { h1 / 2.0 } else { h1 };
+                (i as f64 * h1, trib, ra1 * trib, ei1)
+            } else if i == n1 {
+                (
+                    l1,
+                    0.5 * (h1 + h2),
+                    0.5 * (ra1 * h1 + ra2 * h2),
+                    (h1 + h2) / (h1 / ei1 + h2 / ei2),
+                )
+            } else {
+                let trib = if i == n1 + n2 { h2 / 2.0 } else { h2 };
+                (l1 + (i - n1) as f64 * h2, trib, ra2 * trib, ei2)
+            };
+            nodes.push(TransverseNode {
+                x,
+                body: ContactBody::Rod,
+                radius: 0.011,
+                clearance: 1e3,
+                tributary_length: trib,
+                body_length: trib,
+                mass,
+                buoyant_weight: 0.0,
+                bending_stiffness: ei,
+                taper: usize::from(i > n1),
+                rod: 1,
+                coupling: None,
+            });
+        }
+        let mesh = Mesh::from_nodes(nodes).unwrap();
+        let mut s = solver(
+            mesh,
+            straight(l1 + l2),
+            params(TransverseModel::Two, 0.0),
+            0.0,
+        );
+        // Generalised eigenproblem K v = w^2 M v: symmetrise with M^(1/2).
+        let n = s.mesh().len();
+        let m: Vec<f64> = s.mesh().nodes().iter().map(|p| p.mass).collect();
+        let free: Vec<usize> = (1..n - 1).collect();
+        let mut a = DMatrix::<f64>::zeros(free.len(), free.len());
+        let z = vec![0.0; n];
+        for (c, &j) in free.iter().enumerate() {
+            let mut u = vec![0.0; n];
+            u[j] = 1.0;
+            s.set_state(&u, &z, &z, &z);
+            let (au, _) = s.accelerations();
+            for (r, &i) in free.iter().enumerate() {
+                // -accel = M^-1 K e_j ; M^(1/2) (M^-1 K) M^(-1/2)
+                a[(r, c)] = -au[i] * m[i].sqrt() / m[j].sqrt();
+            }
+        }
+        let sym = (&a + a.transpose()) * 0.5;
+        let w1 = SymmetricEigen::new(sym)
+            .eigenvalues
+            .iter()
+            .fold(f64::INFINITY, |acc, &l| acc.min(l))
+            .sqrt();
+        let e = (w1 - exact).abs() / exact;
+        println!("stepped beam n1 = {n1}, n2 = {n2} (h {h1:.4} / {h2:.4} m): omega1 {w1:.5} vs exact {exact:.5} rad/s, rel err {e:.2e}");
+        errs.push(e);
+    }
+    errs
+}
