@@ -807,3 +807,62 @@ fn stepped_beam(ei_ratio: f64, ra_ratio: f64, refine: usize) -> Vec<f64> {
     }
     errs
 }
+
+/// The inclined section while pumping (model 1: the string slides 6 m through the wellhead
+/// clamp at 0.1 Hz, tension swinging 10-30 kN): the time-averaged contact force of the nodes
+/// that stay below the wellhead still balances the buoyant weight's normal component.
+#[test]
+fn inclined_section_balance_holds_while_pumping() {
+    let len = 80.0;
+    let a = 30_f64.to_radians();
+    let area = std::f64::consts::PI * 0.022_f64.powi(2) / 4.0;
+    let weight = (7800.0 - 900.0) * rodwear_transverse::GRAVITY * area;
+    let geometry = GeometryTable::constant(
+        len,
+        GeometrySample {
+            down1: a.sin(),
+            ..Default::default()
+        },
+    );
+    let mesh = Mesh::uniform(len, 160, RHO_A, EI, 0.02, weight);
+    let n = mesh.len();
+    let stroke = 6.0;
+    let mut p = params(TransverseModel::One, 0.5);
+    p.stroke = stroke;
+    let period = 10.0;
+    let axial = |t: f64| {
+        let w = 2.0 * std::f64::consts::PI / period;
+        let mut s = NodalAxial::uniform(
+            n,
+            t,
+            0.5 * stroke * (1.0 - (w * t).cos()),
+            2e4 - 1e4 * (w * t).cos(),
+        );
+        s.polished_rod_velocity = 0.5 * stroke * w * (w * t).sin();
+        s.axial_velocity.fill(s.polished_rod_velocity);
+        s
+    };
+    let mut s = TransverseSolver::new(mesh, geometry, p, &axial(0.0)).unwrap();
+    let dt = s.stable_time_step(3e4);
+    let idx: Vec<usize> = (0..n)
+        .filter(|&i| (20.0..=60.0).contains(&s.mesh().nodes()[i].x))
+        .collect();
+    let (mut sum, mut time) = (0.0, 0.0);
+    for k in 1..=2000 {
+        let t = k as f64 * 0.01;
+        let mut obs = |f: &rodwear_transverse::StepFrame<'_>| {
+            if f.time > period {
+                let mean: f64 =
+                    idx.iter().map(|&i| f.force_per_length[i]).sum::<f64>() / idx.len() as f64;
+                sum += mean * f.dt;
+                time += f.dt;
+            }
+        };
+        s.advance(&axial(t), dt, &mut obs).unwrap();
+    }
+    let f = sum / time;
+    let exact = weight * a.sin();
+    let err = (f - exact).abs() / exact;
+    println!("pumping: time-averaged contact force {f:.4} N/m vs (rho - rho_l) g A sin a = {exact:.4} N/m, rel err {err:.2e}; impacts {}", s.impacts());
+    assert!(err < 0.01, "{err}");
+}
