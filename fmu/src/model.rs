@@ -80,8 +80,12 @@ pub enum ModelError {
 pub trait CoSimModel: Send {
     /// Advance by `dt` > 0 seconds (any size; the model sub-steps as it needs).
     fn step(&mut self, dt: f64, drive: Drive) -> Result<(), ModelError>;
-    /// Outputs at the current time.
+    /// Outputs at the current time, except `tubing_wear_depth_max` (left 0): cheap, read
+    /// after a step only when the master reads an output.
     fn outputs(&self) -> Outputs;
+    /// `tubing_wear_depth_max` at the current time (expensive: it finishes the wear
+    /// accumulator), read only when the master reads that variable.
+    fn tubing_wear_depth(&self) -> f64;
     /// A deep copy (for fmi2GetFMUstate).
     fn clone_box(&self) -> Box<dyn CoSimModel>;
 }

@@ -46,7 +46,7 @@ impl CoSimModel for SimModel {
     }
 
     fn outputs(&self) -> Outputs {
-        let o = self.sim.outputs();
+        let o = self.sim.outputs_without_wear();
         let mut contact_force = [0.0; CONTACT_BINS];
         for (to, from) in contact_force.iter_mut().zip(&o.contact_force_bins_n_per_m) {
             *to = *from;
@@ -58,10 +58,14 @@ impl CoSimModel for SimModel {
             max_contact_force: o.max_contact_force_n_per_m,
             max_contact_md: o.max_contact_md_m,
             couplings_in_contact: i32::try_from(o.couplings_in_contact).unwrap_or(i32::MAX),
-            tubing_wear_depth_max: o.max_tubing_wear_depth_m,
+            tubing_wear_depth_max: 0.0,
             contact_bin_length: o.bin_bottom_md_m.first().copied().unwrap_or(0.0),
             contact_force,
         }
+    }
+
+    fn tubing_wear_depth(&self) -> f64 {
+        self.sim.tubing_wear_depth()
     }
 
     fn clone_box(&self) -> Box<dyn CoSimModel> {

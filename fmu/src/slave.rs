@@ -181,7 +181,11 @@ pub struct Slave {
     stop_time: Option<f64>,
     time: f64,
     model: Option<Box<dyn CoSimModel>>,
+    /// Outputs read from the model, computed lazily: on the first read after a step.
     outputs: Outputs,
+    outputs_fresh: bool,
+    /// `outputs.tubing_wear_depth_max` is up to date (computed only when read: expensive).
+    wear_fresh: bool,
     /// Informational messages since the last drain.
     pub events: Events,
 }
@@ -198,6 +202,8 @@ impl Clone for Slave {
             time: self.time,
             model: self.model.as_ref().map(|m| m.clone_box()),
             outputs: self.outputs.clone(),
+            outputs_fresh: self.outputs_fresh,
+            wear_fresh: self.wear_fresh,
             events: Vec::new(),
         }
     }
@@ -216,6 +222,8 @@ impl Slave {
             time: 0.0,
             model: None,
             outputs: Outputs::default(),
+            outputs_fresh: false,
+            wear_fresh: false,
             events: Vec::new(),
         }
     }
@@ -293,9 +301,8 @@ impl Slave {
     fn ensure_model(&mut self) -> Result<(), FmuError> {
         if self.model.is_none() {
             let config = self.config()?;
-            let built = model::build(&config)?;
-            self.outputs = built.outputs();
-            self.model = Some(built);
+            self.model = Some(model::build(&config)?);
+            self.mark_outputs_stale();
             self.events.push((
                 "logEvents",
                 format!(
@@ -351,10 +358,34 @@ impl Slave {
             self.state = State::StepFailed;
             return Err(e.into());
         }
-        self.outputs = model.outputs();
+        self.mark_outputs_stale();
         self.input.previous = Some((t, self.input.value));
         self.time = t + h;
         Ok(())
+    }
+
+    fn mark_outputs_stale(&mut self) {
+        self.outputs_fresh = false;
+        self.wear_fresh = false;
+    }
+
+    /// Bring the cached outputs up to date for a read of `id`.
+    fn refresh_outputs(&mut self, id: VarId) {
+        let Some(model) = self.model.as_ref() else {
+            return;
+        };
+        if !self.outputs_fresh {
+            let wear = self.outputs.tubing_wear_depth_max;
+            self.outputs = Outputs {
+                tubing_wear_depth_max: wear,
+                ..model.outputs()
+            };
+            self.outputs_fresh = true;
+        }
+        if id == VarId::TubingWearDepthMax && !self.wear_fresh {
+            self.outputs.tubing_wear_depth_max = model.tubing_wear_depth();
+            self.wear_fresh = true;
+        }
     }
 
     fn check_settable(&self, spec: &VarSpec, name: String) -> Result<(), FmuError> {
@@ -455,8 +486,11 @@ impl Slave {
             spec.causality,
             Causality::Output | Causality::CalculatedParameter
         );
-        if calculated && self.state == State::InitializationMode {
-            self.ensure_model()?;
+        if calculated {
+            if self.state == State::InitializationMode {
+                self.ensure_model()?;
+            }
+            self.refresh_outputs(spec.id);
         }
         let o = &self.outputs;
         Ok(match spec.id {

@@ -590,3 +590,33 @@ fn two_instances_on_two_threads_at_once_give_the_results_of_each_alone() {
     assert!(same_bits(&r1, &alone_1));
     assert!(same_bits(&r2, &alone_2));
 }
+
+#[test]
+fn reading_outputs_does_not_change_the_run_and_the_wear_depth_grows_from_zero() {
+    // Outputs are computed lazily on the first read after a step (the wear projection only
+    // when tubing_wear_depth_max is read): a run read at every step and a run read only at
+    // the end must agree bit for bit.
+    let fmi = load();
+    let steps = [0.01; 150];
+    let every = driven_run(&fmi, "every", 1, &steps);
+    let inst = Instance::new(&fmi, "end", &guid()).unwrap();
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert!(
+        inst.real("tubing_wear_depth_max").abs() < 1e-300,
+        "no wear before the first step"
+    );
+    let mut t = 0.0;
+    for &h in &steps {
+        assert_eq!(inst.step(t, h), OK);
+        t += h;
+    }
+    let last = [
+        inst.real("polished_rod_load"),
+        inst.real("pump_load"),
+        inst.real("max_contact_force"),
+        inst.real("tubing_wear_depth_max"),
+    ];
+    assert!(same_bits(&[last], &every[every.len() - 1..]));
+    assert!(last[3] > 0.0, "rods touch the tubing in 1.5 s: some wear");
+}

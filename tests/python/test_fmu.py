@@ -220,3 +220,211 @@ def test_reset_then_a_second_run_gives_the_first_runs_results(md, unzipped):
     assert np.array_equal(first, second)
     s.terminate()
     s.freeInstance()
+
+
+# ---------------------------------------------------------------------------------------------
+# The FMU against the command line on the same well
+
+
+def cli(*args, out):
+    if not BIN.is_file():
+        pytest.fail(f"{BIN} does not exist: cargo build --release")
+    p = subprocess.run([str(BIN), *args, "--out", str(out)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return out
+
+
+@pytest.fixture(scope="module")
+def cli_reference(tmp_path_factory):
+    """`rodwear longitudinal` (the periodic polished-rod card) and `rodwear simulate --cycles 2`
+    (Table 1 of the recorded second cycle) on the paper-example well, the FMU's default."""
+    lon = cli("longitudinal", str(WELL), out=tmp_path_factory.mktemp("lon"))
+    sim = cli("simulate", str(WELL), "--cycles", "2", out=tmp_path_factory.mktemp("sim"))
+    card = np.genfromtxt(lon / "cards.csv", delimiter=",", names=True)
+    lsum = json.loads((lon / "summary.json").read_text())
+    model = json.loads((sim / "summary.json").read_text())["models"][0]
+    return {
+        "card": card,
+        "period": lsum["period_s"],
+        "periodic_tolerance": lsum["periodic_tolerance"],
+        "peak": lsum["peak_polished_rod_load_n"],
+        "min": lsum["min_polished_rod_load_n"],
+        "table1": model["table1"],
+        "time_step": model["time_step_s"],
+    }
+
+
+def second_cycle(r, period):
+    t = r["time"]
+    return (t >= period - 1e-9) & (t <= 2 * period + 1e-9)
+
+
+@pytest.mark.parametrize("steps_per_sample", [4, 3])
+def test_two_cycles_match_rodwear_simulate(fmu, cli_reference, steps_per_sample):
+    """Two pumping cycles through fmpy's simulate_fmu: the polished-rod load and the largest
+    contact force of the second cycle equal what the CLI records.
+
+    Communication steps are whole multiples of the CLI's transverse time step (10 ms and
+    7.5 ms here), so the FMU integrates on the CLI's time grid; 2 x period = 20 s is a multiple
+    of 10 ms but not of 7.5 ms (the last step is 5 ms).
+
+    Tolerances:
+    - polished-rod load: the longitudinal model stops warming up once a cycle's polished-rod
+      load changes by less than `periodic_tolerance` (1e-3, relative) from the one before, so
+      the live model's second cycle may differ from the recorded cycle by that much of the
+      peak load;
+    - max contact force: both integrate the same equations on the same grid with axial
+      loading equal to the above; the FMU's output is sampled only at the communication
+      points, not at every transverse step, so its cycle maximum can fall short of the CLI's
+      by the change of the peak force over half a sampling interval, 2 % allowed.
+    """
+    ref = cli_reference
+    period = ref["period"]
+    h = steps_per_sample * ref["time_step"]
+    r = simulate_fmu(
+        fmu,
+        stop_time=2 * period,
+        output_interval=h,
+        output=["polished_rod_load", "max_contact_force", "max_contact_md"],
+    )
+    assert math.isclose(r["time"][-1], 2 * period, abs_tol=1e-9)
+    m = second_cycle(r, period)
+    t = r["time"][m] - period
+    card = ref["card"]
+    expected = np.interp(t, card["time_s"], card["polished_rod_load_n"], period=period)
+    err = np.abs(r["polished_rod_load"][m] - expected).max()
+    assert err <= ref["periodic_tolerance"] * ref["peak"], (err, ref["peak"])
+
+    f = r["max_contact_force"][m]
+    k = int(np.argmax(f))
+    cli_max = ref["table1"]["max_force_n_per_m"]
+    assert abs(f[k] / cli_max - 1.0) <= 0.02, (f[k], cli_max)
+    # at the same place and time: x in the CLI's Table 1 is the rod coordinate (MD at the
+    # bottom of the stroke); the MD now is x - (S - u_s), within one rod joint
+    assert abs(t[k] - ref["table1"]["max_time_s"]) <= 0.05
+    md_cli_bottom = ref["table1"]["max_x_m"]
+    assert md_cli_bottom - 6.0 - 9.0 <= r["max_contact_md"][m][k] <= md_cli_bottom + 9.0
+
+
+# ---------------------------------------------------------------------------------------------
+# Driven by a master's input
+
+
+def harmonic(t, stroke=6.0, period=10.0):
+    return 0.5 * stroke * (1.0 - np.cos(2.0 * np.pi * t / period))
+
+
+def hold_error_bound(h, stroke, period):
+    """End-of-step position error of the FMU's extrapolated first-order hold on a harmonic
+    input: h^2 max|u''| = h^2 (S/2) w^2 (plus rounding)."""
+    return h * h * 0.5 * stroke * (2.0 * np.pi / period) ** 2 * (1.0 + 1e-6) + 1e-12
+
+
+def input_signal(t, x):
+    sig = np.zeros(len(t), dtype=[("time", np.float64), ("polished_rod_position", np.float64)])
+    sig["time"] = t
+    sig["polished_rod_position"] = x
+    return sig
+
+
+OUTPUTS = ["polished_rod_displacement", "polished_rod_load", "pump_load", "max_contact_force"]
+
+
+@pytest.fixture(scope="module")
+def internal_cycle(fmu):
+    return simulate_fmu(fmu, stop_time=10.0, output_interval=0.01, output=OUTPUTS)
+
+
+def test_input_equal_to_the_internal_unit_gives_the_internal_units_loads(fmu, internal_cycle):
+    """The paper-example unit is harmonic (6 m, 6 spm). Driving the FMU through its input with
+    the same motion, sampled every 10 ms, reproduces the internal unit's loads.
+
+    fmpy sets the input at the start of each step; the FMU extrapolates it to the end of the
+    step with the slope from the previous sample (first-order hold), so the polished rod ends
+    each step off by u(t+h) - 2u(t) + u(t-h) = h^2 u'', at most h^2 (S/2) w^2 = 1.2e-4 m here.
+    Within a step it moves at constant speed, off the harmonic's by up to h |u''|
+    = 0.012 m/s; the rod string answers a change dv of the polished-rod speed with a load
+    change Z dv, Z = E A / a = A sqrt(E rho) its impedance, and the wave reflected from the
+    bottom can double that: the loads must agree to 2 Z h max|u''| (360 N here, 0.7 % of the
+    polished-rod load's range).
+    """
+    t = np.arange(0.0, 10.0 + 1e-9, 0.01)
+    r = simulate_fmu(
+        fmu,
+        stop_time=10.0,
+        output_interval=0.01,
+        start_values={"use_internal_unit": False},
+        input=input_signal(t, harmonic(t)),
+        output=OUTPUTS,
+    )
+    ref = internal_cycle
+    # the polished rod follows the input to the first-order hold's h^2 |u''|
+    bound = hold_error_bound(0.01, 6.0, 10.0)
+    assert np.abs(r["polished_rod_displacement"] - harmonic(r["time"])).max() <= bound
+    assert np.abs(r["polished_rod_displacement"] - ref["polished_rod_displacement"]).max() <= bound
+    area = np.pi * 0.022**2 / 4.0  # paper-example rods: 22 mm, 210 GPa, 7800 kg/m3
+    impedance = area * np.sqrt(210e9 * 7800.0)
+    load_bound = 2.0 * impedance * 0.01 * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
+    for name in ["polished_rod_load", "pump_load"]:
+        err = np.abs(r[name] - ref[name]).max()
+        assert err <= load_bound, (name, err, load_bound)
+
+
+def test_a_slower_input_stroke_lowers_the_dynamic_loads(fmu, internal_cycle):
+    """The same 6 m stroke at half the speed (a 20 s period, half a cycle simulated): the
+    dynamic part of the polished-rod load (inertia and viscous damping, both growing with
+    speed) shrinks, so the downstroke's minimum load rises; the polished rod follows the
+    input to the first-order hold's error."""
+    t = np.arange(0.0, 10.0 + 1e-9, 0.01)
+    slow = harmonic(t, period=20.0)
+    r = simulate_fmu(
+        fmu,
+        stop_time=10.0,
+        output_interval=0.01,
+        start_values={"use_internal_unit": False},
+        input=input_signal(t, slow),
+        output=OUTPUTS,
+    )
+    bound = hold_error_bound(0.01, 6.0, 20.0)
+    assert np.abs(r["polished_rod_displacement"] - harmonic(r["time"], period=20.0)).max() <= bound
+    # position is positive down: the first half of each cycle is the downstroke; the slow
+    # run's 10 s are its whole downstroke, the fast run's first 5 s are its
+    fast = internal_cycle["polished_rod_load"][internal_cycle["time"] <= 5.0 + 1e-9]
+    slow_load = r["polished_rod_load"]
+    print("downstroke minimum polished-rod load: 6 spm", fast.min(), "3 spm", slow_load.min())
+    assert slow_load.min() > fast.min()
+
+
+# ---------------------------------------------------------------------------------------------
+# fmpy's overhead
+
+
+def best_of(n, f):
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def test_fmpy_at_10ms_steps_costs_at_most_1_5_times_the_cli_for_one_cycle(fmu, unzipped, md, tmp_path):
+    """One 10 s cycle of the paper-example well: fmpy driving the FMU at 10 ms communication
+    steps (1000 doStep calls, recording the outputs compared above) against `rodwear simulate
+    --cycles 1`. Best of two each, so that a busy machine does not decide."""
+    out = tmp_path / "cli"
+    t_cli = best_of(2, lambda: cli("simulate", str(WELL), "--cycles", "1", out=out))
+    t_fmu = best_of(
+        2,
+        lambda: simulate_fmu(
+            unzipped,
+            model_description=md,
+            stop_time=10.0,
+            output_interval=0.01,
+            output=["polished_rod_load", "max_contact_force", "max_contact_md"],
+        ),
+    )
+    record = {"cli_one_cycle_s": t_cli, "fmpy_one_cycle_10ms_s": t_fmu, "ratio": t_fmu / t_cli}
+    (ROOT / "target/fmu").mkdir(parents=True, exist_ok=True)
+    (ROOT / "target/fmu/fmpy-overhead.json").write_text(json.dumps(record, indent=1))
+    assert t_fmu <= 1.5 * t_cli, record
