@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rodwear_batch::{run_batch, BatchOptions, Manifest, Quiet, RunStatus, Shard, SimRunner};
 
 fn throughput(c: &mut Criterion) {
@@ -26,6 +26,8 @@ fn throughput(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group(format!("batch_{runs}_runs"));
     group.sample_size(10);
+    // Criterion then prints runs per second ("elem/s"); x 3600 = runs per hour.
+    group.throughput(Throughput::Elements(runs as u64));
     for jobs in [1usize, 2] {
         let options = BatchOptions {
             jobs,
