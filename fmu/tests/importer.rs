@@ -130,6 +130,8 @@ struct Fmi {
     set_fmu_state: unsafe extern "C" fn(Component, *mut c_void) -> Status,
     free_fmu_state: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status,
     serialized_size: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Status,
+    set_debug_logging:
+        unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Status,
     get_version: unsafe extern "C" fn() -> *const c_char,
     get_types_platform: unsafe extern "C" fn() -> *const c_char,
 }
@@ -182,6 +184,7 @@ fn load() -> Fmi {
             set_fmu_state: sym!(b"fmi2SetFMUstate"),
             free_fmu_state: sym!(b"fmi2FreeFMUstate"),
             serialized_size: sym!(b"fmi2SerializedFMUstateSize"),
+            set_debug_logging: sym!(b"fmi2SetDebugLogging"),
             get_version: sym!(b"fmi2GetVersion"),
             get_types_platform: sym!(b"fmi2GetTypesPlatform"),
             _lib: lib,
@@ -619,4 +622,62 @@ fn reading_outputs_does_not_change_the_run_and_the_wear_depth_grows_from_zero() 
     ];
     assert!(same_bits(&[last], &every[every.len() - 1..]));
     assert!(last[3] > 0.0, "rods touch the tubing in 1.5 s: some wear");
+}
+
+#[test]
+fn debug_logging_switches_informational_messages_errors_always_come() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert!(
+        inst.log.texts().is_empty(),
+        "logging is off: {:?}",
+        inst.log.texts()
+    );
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    let category = CString::new("logEvents").unwrap();
+    let p = category.as_ptr();
+    assert_eq!(unsafe { (fmi.set_debug_logging)(inst.c, 1, 1, &p) }, OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), OK);
+    assert!(
+        inst.log
+            .texts()
+            .iter()
+            .any(|m| m.contains("paper-example loaded")),
+        "{:?}",
+        inst.log.texts()
+    );
+    // an unknown category is an error
+    let bad = CString::new("logNothing").unwrap();
+    let p = bad.as_ptr();
+    assert_eq!(unsafe { (fmi.set_debug_logging)(inst.c, 1, 1, &p) }, ERROR);
+    assert!(inst.log.errors().last().unwrap().contains("logNothing"));
+}
+
+#[test]
+fn a_broken_well_toml_is_an_error_naming_the_file() {
+    let fmi = load();
+    let dir = std::env::temp_dir().join(format!("rodwear-fmu-bad-well-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = std::fs::read_to_string(wells_dir().join("paper-example/well.toml")).unwrap();
+    std::fs::write(dir.join("well.toml"), good.replace("\"22 mm\"", "22")).unwrap();
+    std::fs::copy(
+        wells_dir().join("paper-example/survey.csv"),
+        dir.join("survey.csv"),
+    )
+    .unwrap();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    assert_eq!(inst.set_string("well", dir.to_str().unwrap()), OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), ERROR);
+    let errors = inst.log.errors();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.contains("well.toml") && e.contains("diameter")),
+        "{errors:?}"
+    );
 }
