@@ -449,13 +449,25 @@ fn snapshot_plot(r: &RunResult, s: &rodwear_sim::Snapshot) -> String {
         "Measured depth at bottom of stroke (m)",
     )
     .invert_y();
+    let mut d = LinePlot::new(
+        &format!(
+            "Distance from the borehole axis at t = {:.2} s, model {}",
+            s.requested_time_s,
+            r.model.number()
+        ),
+        "Distance from borehole axis (mm)",
+        "Measured depth at bottom of stroke (m)",
+    )
+    .invert_y();
     for body in [ContactBody::Coupling, ContactBody::Rod, ContactBody::Guide] {
         let v = series(r, body, |i| s.force_n_per_m[i]);
         if !v.is_empty() {
             p = p.markers(body.as_str(), swap(v));
+            let dist = series(r, body, |i| 1e3 * s.distance_m[i]);
+            d = d.markers(body.as_str(), swap(dist));
         }
     }
-    p.to_svg()
+    stack(&[p.to_svg(), d.to_svg()])
 }
 
 fn monitor_plot(r: &RunResult, m: &rodwear_sim::MonitorSeries) -> String {
