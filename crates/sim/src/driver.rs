@@ -265,18 +265,13 @@ impl Simulation {
     }
 
     /// [`Outputs::max_tubing_wear_depth_m`] alone: the expensive part of [`Self::outputs`]
-    /// (it finishes the wear accumulator over every tubing cell).
+    /// (a groove depth for every tubing bin), the deepest `depth_after_one_year` of
+    /// [`WearAccumulator::finish`] without the rest of its results.
     pub fn tubing_wear_depth(&self) -> f64 {
         self.wear
             .as_ref()
             .filter(|w| w.observed_time() > 0.0)
-            .map(|w| {
-                w.finish(self.time)
-                    .bins
-                    .iter()
-                    .map(|b| b.depth_after_one_year)
-                    .fold(0.0, f64::max)
-            })
+            .map(|w| w.deepest_groove_after(1.0, self.time).0)
             .unwrap_or(0.0)
     }
 
