@@ -367,3 +367,65 @@ fn a_bad_second_well_writes_nothing_for_the_first() {
     assert_eq!(o.status.code(), Some(2));
     assert!(std::fs::read_dir(out.path()).unwrap().next().is_none());
 }
+
+#[test]
+fn guide_threshold_flag_overrides_the_well_and_guides_lower_the_wear() {
+    // paper-example: side loads per coupling up to ~1000 N in the first deviation section; at
+    // 700 N the whole section is guided (the default 200 lbf = 890 N guides only its top).
+    let well = repo().join("wells/paper-example");
+    let (code, err, out) = report(&well, &["--guide-threshold", "700 N", "--cycles", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["guide_threshold_n"].as_f64(), Some(700.0));
+    let guides = json["recommended_guides"].as_array().unwrap();
+    assert!(!guides.is_empty(), "no guides above 700 N");
+    for g in guides {
+        assert!(g["max_side_load_n"].as_f64().unwrap() > 700.0);
+    }
+    // couplings.csv flags the same couplings (unguided, above the threshold).
+    let csv = std::fs::read_to_string(out.path().join("couplings.csv")).unwrap();
+    let above = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.ends_with(",false,true"))
+        .count() as u64;
+    let counted: u64 = guides
+        .iter()
+        .map(|g| g["couplings_above_threshold"].as_u64().unwrap())
+        .sum();
+    assert_eq!(above, counted);
+    // Under the guides (MD swept by the guided rods), the tubing wears less.
+    let table = std::fs::read_to_string(out.path().join("wear_by_depth.csv")).unwrap();
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (c_md, c_without, c_with) = (
+        col("md_m"),
+        col("wall_loss_mm_after_year"),
+        col("wall_loss_mm_after_year_with_guides"),
+    );
+    let (from, to) = (
+        guides[0]["from_md_m"].as_f64().unwrap(),
+        guides[0]["to_md_m"].as_f64().unwrap(),
+    );
+    let (mut without, mut with) = (0.0, 0.0);
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let md: f64 = f[c_md].parse().unwrap();
+        if md >= from && md <= to - 6.0 {
+            without += f[c_without].parse::<f64>().unwrap();
+            with += f[c_with].parse::<f64>().unwrap();
+        }
+    }
+    assert!(
+        with < 0.5 * without,
+        "wall loss under the guides: {with} mm with vs {without} mm without"
+    );
+    let w = &json["with_guides"];
+    assert!(
+        w["wear_area_at_critical_with_mm2_per_year"].as_f64()
+            < w["wear_area_at_critical_without_mm2_per_year"].as_f64()
+    );
+}

@@ -32,6 +32,8 @@ pub struct CouplingLoad {
     pub contact_fraction: f64,
     /// Uniform radial wear of the coupling per operating year, m.
     pub radial_loss_per_year: f64,
+    /// Both rods next to the coupling already carry rod guides (from well.toml).
+    pub guided: bool,
     /// Rod coordinates bounding the joint's rods (previous and next coupling, or the string
     /// ends), m.
     pub rod_above_top: f64,
@@ -60,14 +62,21 @@ pub fn side_load_per_coupling(wear: &WearResult) -> Vec<CouplingLoad> {
         let below = couplings.get(k + 1).map_or(bottom, |&j| nodes[j].x);
         let lo = 0.5 * (above + xc);
         let hi = 0.5 * (xc + below);
+        let in_joint = |n: &&rodwear_wear::NodeWear| {
+            let inside_lo = if k == 0 { n.x >= lo } else { n.x > lo };
+            inside_lo && n.x <= hi
+        };
         let side_load: f64 = nodes
             .iter()
-            .filter(|n| {
-                let inside_lo = if k == 0 { n.x >= lo } else { n.x > lo };
-                inside_lo && n.x <= hi
-            })
+            .filter(in_joint)
             .map(|n| n.mean_side_force)
             .sum();
+        let has_guide = |a: f64, b: f64| {
+            nodes
+                .iter()
+                .any(|n| n.body == ContactBody::Guide && n.x > a && n.x < b)
+        };
+        let guided = has_guide(above, xc) && has_guide(xc, below);
         out.push(CouplingLoad {
             number: k + 1,
             x: xc,
@@ -76,6 +85,7 @@ pub fn side_load_per_coupling(wear: &WearResult) -> Vec<CouplingLoad> {
             max_force_per_length: nodes[i].max_force_per_length,
             contact_fraction: nodes[i].contact_fraction,
             radial_loss_per_year: nodes[i].coupling_radial_loss_per_year,
+            guided,
             rod_above_top: above,
             rod_below_bottom: below,
         });
@@ -125,10 +135,15 @@ pub fn proposed_guide(well: &Well, from_x: f64, to_x: f64) -> GuideSpec {
     }
 }
 
-/// Recommend guides over the joints whose side load exceeds `threshold` (N).
+/// Recommend guides over the joints whose side load exceeds `threshold` (N) and whose rods
+/// carry no guides yet (guides from well.toml stay as they are; the report lists guided joints
+/// still above the threshold separately).
 pub fn recommend(well: &Well, loads: &[CouplingLoad], threshold: f64) -> GuideRecommendation {
     let mut intervals: Vec<GuideInterval> = Vec::new();
-    for c in loads.iter().filter(|c| c.side_load > threshold) {
+    for c in loads
+        .iter()
+        .filter(|c| c.side_load > threshold && !c.guided)
+    {
         let (a, b) = (c.rod_above_top, c.rod_below_bottom);
         match intervals.last_mut() {
             Some(last) if a <= last.to_x + 1e-9 => {

@@ -580,10 +580,17 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
 
     // Guides.
     section(&mut o, "guides", "Where rod guides would help");
+    if s.guided_couplings_above_threshold > 0 {
+        let _ = writeln!(
+            o,
+            "<p>{} coupling(s) above the threshold already have guides on both rods (from well.toml); they are not recommended again.</p>",
+            vi("guided_couplings_above_threshold", s.guided_couplings_above_threshold)
+        );
+    }
     if s.recommended_guides.is_empty() {
         let _ = writeln!(
             o,
-            "<p>No rod joint carries a time-mean side load above the threshold of {} N: no guides recommended.</p>",
+            "<p>No unguided rod joint carries a time-mean side load above the threshold of {} N: no guides recommended.</p>",
             v("guide_threshold_n", s.guide_threshold_n)
         );
     } else {

@@ -113,12 +113,12 @@ fn wear_by_depth_csv(input: &ReportInput) -> String {
 
 fn couplings_csv(input: &ReportInput) -> String {
     let mut o = String::from(
-        "coupling,x_m,mean_md_m,side_load_n,side_load_lbf,max_force_per_length_n_per_m,contact_fraction,radial_wear_mm_per_year,above_guide_threshold\n",
+        "coupling,x_m,mean_md_m,side_load_n,side_load_lbf,max_force_per_length_n_per_m,contact_fraction,radial_wear_mm_per_year,guided,above_guide_threshold\n",
     );
     for c in side_load_per_coupling(&input.run.wear) {
         let _ = writeln!(
             o,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             c.number,
             num(c.x),
             num(c.mean_md),
@@ -127,6 +127,7 @@ fn couplings_csv(input: &ReportInput) -> String {
             num(c.max_force_per_length),
             num(c.contact_fraction),
             num(c.radial_loss_per_year * 1e3),
+            c.guided,
             c.side_load > input.options.guide_threshold
         );
     }

@@ -177,6 +177,8 @@ pub struct Summary {
     pub max_coupling_radial_wear_mm_per_year: f64,
     pub guide_threshold_n: f64,
     pub guide_threshold_lbf: f64,
+    /// Couplings above the threshold whose rods already carry guides (not recommended again).
+    pub guided_couplings_above_threshold: usize,
     pub inputs: WearInputs,
     pub deviation_sections: Vec<DeviationSection>,
     pub critical_depths: Vec<CriticalEntry>,
@@ -305,6 +307,10 @@ pub fn summarize(input: &ReportInput) -> Summary {
             * 1e3),
         guide_threshold_n: r(input.options.guide_threshold),
         guide_threshold_lbf: r(input.options.guide_threshold / LBF),
+        guided_couplings_above_threshold: loads
+            .iter()
+            .filter(|c| c.guided && c.side_load > input.options.guide_threshold)
+            .count(),
         inputs: WearInputs {
             tubing_wear_factor_per_psi: r(s.tubing_wear_factor * PSI),
             rod_body_wear_factor_per_psi: r(s.rod_body_wear_factor * PSI),
