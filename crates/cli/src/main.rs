@@ -11,7 +11,11 @@ use clap::{Parser, Subcommand};
 use crate::error::CliError;
 
 #[derive(Parser)]
-#[command(name = "rodwear", version, about = "Where and how fast sucker rods wear holes in the tubing of directional wells")]
+#[command(
+    name = "rodwear",
+    version,
+    about = "Where and how fast sucker rods wear holes in the tubing of directional wells"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
