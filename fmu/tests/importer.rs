@@ -375,7 +375,31 @@ fn lifecycle_parameters_steps_and_outputs() {
     assert_eq!(inst.integer("model"), 2);
     let rows = record(&inst, 0.0, &[0.01; 50]);
     assert!(rows.iter().flatten().all(|x| x.is_finite()));
-    assert!(inst.real("contact_bin_length") > 0.0);
+    // bins: 20 of equal length down to the rod-string length of the well
+    let length = rodwear_well::load_well(&well).unwrap().rod_string_length();
+    let bin = inst.real("contact_bin_length");
+    let n_bins = (1..)
+        .take_while(|i| rodwear::model_description_xml().contains(&format!("contact_force[{i}]")))
+        .count();
+    assert_eq!(n_bins, 20);
+    assert!(
+        (bin * n_bins as f64 - length).abs() < 1e-9,
+        "{bin} x {n_bins} vs {length}"
+    );
+    // the bin holding the node of max_contact_force carries that force, and no bin more
+    let max = inst.real("max_contact_force");
+    let md = inst.real("max_contact_md");
+    assert!(max > 0.0, "rods touch the tubing after 0.5 s");
+    let bins: Vec<f64> = (1..=n_bins)
+        .map(|i| inst.real(&format!("contact_force[{i}]")))
+        .collect();
+    let k = ((md / bin) as usize).min(n_bins - 1);
+    assert_eq!(
+        bins[k].to_bits(),
+        max.to_bits(),
+        "bin {k} of {bins:?}, max {max} at {md} m"
+    );
+    assert!(bins.iter().all(|&b| b <= max));
     assert!(inst.integer("couplings_in_contact") >= 0);
     assert_eq!(unsafe { (fmi.terminate)(inst.c) }, OK);
     assert!(inst.log.errors().is_empty());
