@@ -267,6 +267,8 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         if well.guides.is_empty() { "none".to_string() } else { format!("{} interval(s)", well.guides.len()) }
     );
 
+    o.push_str("</section>\n");
+
     // Trajectory.
     section(&mut o, "trajectory", "Trajectory and dogleg severity");
     let t = &input.trajectory;

@@ -153,6 +153,22 @@ fn html_is_self_contained_deterministic_and_small() {
     assert!(html.matches("url(").count() == html.matches("url(#").count());
     assert!(html.len() < 2_000_000, "report is {} bytes", html.len());
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    // Balanced block elements.
+    for tag in [
+        "section",
+        "figure",
+        "table",
+        "div",
+        "p",
+        "ul",
+        "svg",
+        "figcaption",
+    ] {
+        let open =
+            html.matches(&format!("<{tag}>")).count() + html.matches(&format!("<{tag} ")).count();
+        let close = html.matches(&format!("</{tag}>")).count();
+        assert_eq!(open, close, "<{tag}>: {open} opened, {close} closed");
+    }
     let csv = file(&a, "wear_by_depth.csv");
     assert!(csv.lines().next().unwrap().starts_with("md_m,"));
     assert_eq!(csv.lines().count(), input.run.wear.bins.len() + 1);
