@@ -705,3 +705,20 @@ fn a_broken_well_toml_is_an_error_naming_the_file() {
         "{errors:?}"
     );
 }
+
+#[test]
+fn the_models_time_zero_is_the_experiments_start_time() {
+    let fmi = load();
+    let steps = [0.01; 40];
+    let from_zero = driven_run(&fmi, "zero", 1, &steps);
+    let inst = Instance::new(&fmi, "later", &guid()).unwrap();
+    assert_eq!(inst.setup(3.0), OK);
+    assert_eq!(inst.init(), OK);
+    // a step from any other time than the start is refused
+    assert_eq!(inst.step(0.0, 0.01), ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.setup(3.0), OK);
+    assert_eq!(inst.init(), OK);
+    let from_three = record(&inst, 3.0, &steps);
+    assert!(same_bits(&from_zero, &from_three));
+}
