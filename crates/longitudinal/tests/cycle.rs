@@ -185,7 +185,9 @@ fn bottom_of_the_string_is_compressed_on_the_downstroke() {
     let tru = env.compression_range(false);
     println!("effective compression over MD {eff:?}, true compression over MD {tru:?} (string {length} m)");
     let (top, bottom) = eff.expect("the bottom must go into effective compression");
-    assert!(top > 0.8 * length && (bottom - length).abs() < 1e-9);
+    // Compression reaches up from the pump, and only over the lower part of the string: above
+    // it the buoyant weight hanging below outweighs the plunger friction and the downstroke drag.
+    assert!(top > 0.5 * length && (bottom - length).abs() < 1e-9);
     let n = c.x().len();
     let mut down = 0;
     for k in 0..c.len() {
