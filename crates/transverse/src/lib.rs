@@ -107,10 +107,15 @@
 //!    5 cm.
 //! 7. Eq. (30) double counts: impacts (arrivals faster than `a_n+ max(t_s, 2 dt) + 1 mm/s`)
 //!    carry the impulse `m (1 + gamma_s) v_r` spread over t_s (eq. 28); slower arrivals and
-//!    nodes resting on the wall are held there with the radial speed removed and carry
-//!    `F_n = max(0, m a_r + m v_t^2/c)/L`, the outward radial component of the non-contact
-//!    forces (eq. 29) plus the centripetal term. This is [`rodwear_well::ContactForceRule::
-//!    Physical`], the default and what the wear model reads. The literal eq. (30) (every step
+//!    nodes resting on the wall are held there with the radial speed removed, and the
+//!    radial momentum removed is the contact impulse: `m v_r` spread over t_s for a first
+//!    arrival, `m v_r / dt` in the step for a node resting on the wall (eq. 29: what the
+//!    non-contact forces and the centripetal term push outwards in that step). Every
+//!    velocity the restraint removes is booked, so the time-mean contact force balances the
+//!    carried load exactly in a periodic state (tests/contact_balance.rs: couplings
+//!    chattering 8000 times a cycle while pumping, error 2e-4; the former estimate
+//!    `F_n = m a_r + m v_t^2/c` from end-of-step accelerations read +13 %). This is
+//!    [`rodwear_well::ContactForceRule::Physical`], the default and what the wear model reads. The literal eq. (30) (every step
 //!    on the wall a collision, plus F_n) is `ContactForceRule::Paper`; on the inclined-section
 //!    test it gives 2.00x the load.
 //!

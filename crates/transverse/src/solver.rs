@@ -253,6 +253,8 @@ pub struct TransverseSolver {
     resting: Vec<bool>,
     impulse_left: Vec<f64>,
     impulse_rate: Vec<f64>,
+    /// Radial momentum removed from a resting node by this step's projection, N s.
+    resting_impulse: Vec<f64>,
     force_pl: Vec<f64>,
     angle: Vec<f64>,
     md: Vec<f64>,
@@ -350,6 +352,7 @@ impl TransverseSolver {
             resting: vec![false; n],
             impulse_left: vec![0.0; n],
             impulse_rate: vec![0.0; n],
+            resting_impulse: vec![0.0; n],
             force_pl: vec![0.0; n],
             angle: vec![0.0; n],
             md: vec![0.0; n],
@@ -388,6 +391,7 @@ impl TransverseSolver {
         self.resting.fill(false);
         self.impulse_left.fill(0.0);
         self.impulse_rate.fill(0.0);
+        self.resting_impulse.fill(0.0);
         self.force_pl.fill(0.0);
         self.angle.fill(0.0);
         self.distance.fill(0.0);
@@ -555,10 +559,18 @@ impl TransverseSolver {
     ///   from the non-contact forces. Below it the impulse of the arrival is no larger than
     ///   what the steady load itself delivers in one impact duration (and than the drift one
     ///   step of that load builds up), so it cannot be told from resting contact: the node
-    ///   stays on the wall (radial speed removed, no rebound), and while it rests there its
-    ///   contact force is the outward radial component of the non-contact forces plus the
-    ///   centripetal term, F_n = max(0, m a_r + m v_t^2 / c) / L (eq. 29 without the double
-    ///   count of eq. 30). Time-averaged, this balances the load the node carries.
+    ///   stays on the wall (radial speed removed, no rebound). A first slow arrival carries
+    ///   the impulse m v_r spread over t_s like an impact; while the node rests on the wall,
+    ///   its contact force in a step is the radial momentum the projection removed in that
+    ///   step, m v_r / dt (with the damping of the in-step drift added back, see
+    ///   `damping_free_factor`; eq. 29: the wall supplies what the load and the centripetal term
+    ///   m v_t^2 / c push outwards, measured rather than estimated, without the double count
+    ///   of eq. 30). Every radial velocity the restraint removes is thus booked as contact
+    ///   impulse, so over a periodic state the time-mean contact force equals the load the
+    ///   wall carries exactly (momentum balance; tested with chattering couplings to 2e-4).
+    ///   The earlier estimate, F_n = m a_r + m v_t^2/c from the end-of-step accelerations,
+    ///   is sampled only at steps that end on the wall, i.e. preferentially when the node is
+    ///   being pushed outward, and read 13 % high on chattering coupled strings.
     /// - Paper rule: every step that ends on the wall is a collision (eq. 28), and F_n is added
     ///   (eq. 30, F_t = F_s + F_n), as the seed prints it.
     pub fn step(&mut self, end: &NodalAxial) -> Result<(), TransverseError> {
@@ -787,6 +799,12 @@ impl TransverseSolver {
                     } else if !self.in_contact[i] {
                         (m * vr, 0.0)
                     } else {
+                        // Sustained contact: the radial momentum the projection removes is
+                        // the impulse the wall gives in this step, less what the viscous
+                        // damping took from the outward drift inside the step, which a node
+                        // held on the wall never has (see `damping_free_factor`).
+                        let x = self.params.damping * self.co.inv_mpl[i] * dt;
+                        self.resting_impulse[i] = m * vr * damping_free_factor(x);
                         (0.0, 0.0)
                     }
                 };
@@ -820,22 +838,19 @@ impl TransverseSolver {
                 }
                 force += released / dt;
             }
+            if self.resting_impulse[i] > 0.0 {
+                force += self.resting_impulse[i] / dt;
+                self.resting_impulse[i] = 0.0;
+            }
             if self.in_contact[i] {
                 let (u, w) = (self.y[i], self.y[n + i]);
                 let c = nodes[i].clearance;
                 let (e1, e2) = (u / c, w / c);
-                if self.resting[i] {
-                    let m = nodes[i].mass;
+                if paper && self.resting[i] {
+                    // Eq. (29)-(30) as printed: F_n from the non-contact forces, added to the
+                    // collision force (erratum 7: double counts).
                     let a_r = self.k1[2 * n + i] * e1 + self.k1[3 * n + i] * e2;
-                    let fnorm = if paper {
-                        m * a_r
-                    } else {
-                        let (vu, vw) = (self.y[2 * n + i], self.y[3 * n + i]);
-                        let vr = vu * e1 + vw * e2;
-                        let vt2 = (vu * vu + vw * vw - vr * vr).max(0.0);
-                        m * (a_r + vt2 / c)
-                    };
-                    force += fnorm.max(0.0);
+                    force += (nodes[i].mass * a_r).max(0.0);
                 }
                 let h1 = -self.s0.down1[i];
                 let h2 = -self.s0.down2[i];
@@ -921,6 +936,23 @@ enum StageSlot {
     Start,
     Half,
     End,
+}
+
+/// A node resting on the wall starts each step with zero radial speed and drifts outward
+/// under its (step-constant) radial load a until the restraint removes the speed it gained.
+/// With the linear damping `-c v` of eq. (15) acting on that drift (c = mu L / m), the speed
+/// at the end of the step is `v = a (1 - e^(-c dt)) / c`, so the load impulse the wall must
+/// return is `m a dt = m v x / (1 - e^(-x))`, x = c dt. The damping of the drift is an
+/// artefact of restraining after the step (the held node never moves radially); without
+/// this factor the contact force reads `c dt / 2` low (2e-4 at mu = 0.5 N s/m2 and 2 ms,
+/// 2 % at mu = 30).
+#[inline]
+fn damping_free_factor(x: f64) -> f64 {
+    if x < 1e-4 {
+        1.0 + 0.5 * x + x * x / 12.0
+    } else {
+        x / (1.0 - (-x).exp())
+    }
 }
 
 /// `out = y + h k`.

@@ -1,0 +1,151 @@
+//! Momentum balance of the contact force with couplings (erratum 7, Physical rule).
+//!
+//! A straight section inclined at 30 degrees, 22 mm rods in 9 m joints with 46 mm couplings
+//! in 62 mm tubing, model 1 pumping (3 m stroke, 6 spm, tension swinging 10-30 kN). The rod
+//! body sags between the couplings and chatters on the wall, thousands of impacts a cycle.
+//! In a periodic state the radial momentum the wall removes per cycle equals the time integral
+//! of the load it carries (the nodes' momentum returns to its value a cycle earlier), so the
+//! time-mean contact force of a stretch far from both ends equals the normal component of its
+//! buoyant weight, couplings' excess mass included, up to (i) the mean shear carried across the
+//! ends of the stretch (zero by symmetry in a uniform straight section, small compared with
+//! the weight of 14 joints) and (ii) the change of the stretch's radial momentum between the
+//! start and the end of the averaging window (at most m v ~ 1e-3 of the load for v ~ 1 cm/s
+//! over 20 s) and the small angular spread of the contact points about the low side (the
+//! force magnitude exceeds the low-side component by 1 - cos of that spread).
+
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+use rodwear_transverse::{GeometrySample, GeometryTable, Mesh, NodalAxial, TransverseSolver};
+use rodwear_well::{ContactBody, ContactForceRule, RodKind, RodTaper, TransverseModel};
+
+fn taper(length: f64) -> RodTaper {
+    RodTaper {
+        kind: RodKind::Rod,
+        diameter: 0.022,
+        length,
+        rod_length: 9.0,
+        coupling_diameter: 0.046,
+        coupling_length: 0.1,
+        density: 7800.0,
+        elastic_modulus: 210e9,
+    }
+}
+
+struct Balance {
+    /// Time-mean of the summed contact force magnitudes, N.
+    magnitude: f64,
+    /// Time-mean of the summed low-side components, N.
+    low_side: f64,
+    /// Normal component of the stretch's buoyant weight, N.
+    load: f64,
+    impacts_per_cycle: f64,
+}
+
+fn pumping_balance(rule: ContactForceRule, dt_factor: f64) -> Balance {
+    let len = 306.0;
+    let a = 30_f64.to_radians();
+    let mesh = Mesh::build(&[taper(len)], &[], 0.062, 900.0, 0.5).unwrap();
+    assert!(mesh.nodes().iter().any(|p| p.body == ContactBody::Coupling));
+    let n = mesh.len();
+    let geometry = GeometryTable::constant(
+        len + 10.0,
+        GeometrySample {
+            down1: a.sin(),
+            ..Default::default()
+        },
+    );
+    let xs: Vec<f64> = mesh.nodes().iter().map(|p| p.x).collect();
+    let w_axial = mesh.nodes().iter().map(|p| p.buoyant_weight).sum::<f64>() / len * a.cos();
+    let stroke = 3.0;
+    let period = 10.0;
+    let p = rodwear_transverse::TransverseParams {
+        model: TransverseModel::One,
+        stroke,
+        damping: 0.5,
+        contact_rule: rule,
+        ..Default::default()
+    };
+    let axial = |t: f64| {
+        let w = 2.0 * std::f64::consts::PI / period;
+        let mut s = NodalAxial::uniform(n, t, 0.5 * stroke * (1.0 - (w * t).cos()), 0.0);
+        // Tension falling down the string by the axial component of its weight, the bottom
+        // going into slight compression on the downstroke.
+        let top = 1.2e4 - 0.6e4 * (w * t).cos();
+        for (f, &x) in s.force.iter_mut().zip(&xs) {
+            *f = top - w_axial * x;
+        }
+        s.polished_rod_velocity = 0.5 * stroke * w * (w * t).sin();
+        s.axial_velocity.fill(s.polished_rod_velocity);
+        s
+    };
+    let mut s = TransverseSolver::new(mesh, geometry, p, &axial(0.0)).unwrap();
+    let dt = dt_factor * s.stable_time_step(1.8e4);
+    // Whole joints from coupling 5 (45 m) to coupling 27 (243 m): far from the wellhead clamp
+    // and from the pump clamp at 306 m.
+    const X0: f64 = 45.0;
+    const X1: f64 = 243.0;
+    let nodes = s.mesh().nodes().to_vec();
+    let idx: Vec<usize> = (0..n)
+        .filter(|&i| nodes[i].x > X0 - 0.1 && nodes[i].x < X1 + 0.1)
+        .collect();
+    // Ends of the stretch: half of each end coupling node belongs to it.
+    let share = |i: usize| {
+        if (nodes[i].x - X0).abs() < 0.1 || (nodes[i].x - X1).abs() < 0.1 {
+            0.5
+        } else {
+            1.0
+        }
+    };
+    let load: f64 = idx
+        .iter()
+        .map(|&i| share(i) * nodes[i].buoyant_weight * a.sin())
+        .sum();
+    let warm = 1.0;
+    let cycles = 2.0;
+    let (mut mag, mut low, mut time) = (0.0, 0.0, 0.0);
+    let mut impacts0 = 0;
+    let samples = ((warm + cycles) * period / 0.01).round() as usize;
+    for k in 1..=samples {
+        let t = k as f64 * 0.01;
+        if (t - warm * period).abs() < 1e-9 {
+            impacts0 = s.impacts();
+        }
+        let mut obs = |f: &rodwear_transverse::StepFrame<'_>| {
+            if f.time > warm * period + 1e-9 {
+                for &i in &idx {
+                    let fi = share(i) * f.force_per_length[i] * nodes[i].tributary_length;
+                    mag += fi * f.dt;
+                    // The low side is at 180 degrees from the high side.
+                    low += -fi * f.angle_from_high_side[i].cos() * f.dt;
+                }
+                time += f.dt;
+            }
+        };
+        s.advance(&axial(t), dt, &mut obs).unwrap();
+    }
+    Balance {
+        magnitude: mag / time,
+        low_side: low / time,
+        load,
+        impacts_per_cycle: (s.impacts() - impacts0) as f64 / cycles,
+    }
+}
+
+#[test]
+fn contact_impulse_balances_the_weight_with_couplings_while_pumping() {
+    let b = pumping_balance(ContactForceRule::Physical, 1.0);
+    let err_mag = b.magnitude / b.load - 1.0;
+    let err_low = b.low_side / b.load - 1.0;
+    println!(
+        "couplings, pumping: time-mean contact force {:.3} N (low-side component {:.3} N) vs \
+         buoyant weight normal component {:.3} N: rel err {err_mag:+.3e} ({err_low:+.3e}); \
+         impacts per cycle {:.0}",
+        b.magnitude, b.low_side, b.load, b.impacts_per_cycle
+    );
+    assert!(
+        b.impacts_per_cycle > 100.0,
+        "the test must exercise chatter"
+    );
+    assert!(err_low.abs() < 1e-3, "{err_low}");
+    assert!(err_mag.abs() < 1e-3, "{err_mag}");
+}
