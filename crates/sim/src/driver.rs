@@ -217,7 +217,7 @@ impl Simulation {
             .time_step
             .or(self.well.transverse.time_step)
             .unwrap_or(f64::INFINITY)
-            .min(self.solver.stable_time_step(1.25 * self.max_tension));
+            .min(self.solver.checked_time_step(1.25 * self.max_tension)?);
         let n = (dt / limit - 1e-9).ceil().max(1.0) as usize;
         let h = dt / n as f64;
         let start = self.snapshot.polished_rod_position;
@@ -485,7 +485,7 @@ pub fn run_with(
         // Eq. (19): a time-independent axial force, the cycle mean of the effective force.
         solver.set_static_force(nodal_mean)?;
     }
-    let dt_stable = solver.stable_time_step(max_tension);
+    let dt_stable = solver.checked_time_step(max_tension)?;
     let dt = match opts.time_step.or(well.transverse.time_step) {
         Some(dt) if dt > 0.0 && dt.is_finite() => {
             if dt > dt_stable / solver.params().safety {
@@ -702,13 +702,9 @@ fn wear_accumulator(well: &Well, mesh: &Mesh) -> Result<WearAccumulator, SimErro
         .nodes()
         .iter()
         .map(|p| {
-            let guide = if p.body == ContactBody::Guide {
-                well.guides
-                    .iter()
-                    .find(|g| p.x >= g.from_md && p.x <= g.to_md)
-            } else {
-                None
-            };
+            // The mesh carries the index of the spec that placed the guide (matched on the
+            // rod's middle), so a guide near the ends of its interval keeps its own factor.
+            let guide = p.guide.and_then(|g| well.guides.get(g));
             ContactNode {
                 x: p.x,
                 body: p.body,

@@ -30,6 +30,15 @@ pub enum TransverseError {
     /// The requested step exceeds the stability limit of explicit RK4.
     #[error("time step {dt_s} s exceeds the RK4 stability limit {limit_s} s")]
     UnstableStep { dt_s: f64, limit_s: f64 },
+    /// The stability limit is below the smallest accepted time step (a mesh interval far
+    /// shorter than the node spacing, e.g. a very short taper).
+    #[error("transverse time step {dt_s} s is below the smallest accepted {min_s} s: shortest mesh interval {interval_m} m at rod coordinate {x_m} m (check taper lengths and node_spacing)")]
+    TimeStepTooSmall {
+        dt_s: f64,
+        min_s: f64,
+        x_m: f64,
+        interval_m: f64,
+    },
     /// The solution blew up: non-finite values or a displacement far beyond the clearance.
     #[error("transverse solution diverged at node {node} (rod coordinate {x_m} m, MD {md_m} m) at t = {time_s} s: {what}")]
     Diverged {

@@ -11,7 +11,11 @@
 //!
 //! A last rod shorter than half a node spacing (the remainder of a taper length that is not
 //! a multiple of the rod length) is merged with the rod above, so no interval is tiny (a tiny
-//! interval would shrink the explicit time step as `h^2`).
+//! interval would shrink the explicit time step as `h^2`); the coupling of the merged joint
+//! is lumped on the node at the bottom of the merged rod (less than half a spacing away), so
+//! the string's mass is kept. Every interval in a taper is then at least
+//! `min(spacing, rod_length, taper length) / 2` (property-tested, tests/mesh_props.rs), and
+//! every other joint has its coupling node exactly at the joint.
 
 use rodwear_well::{ContactBody, GuideSpec, RodTaper};
 
@@ -56,6 +60,10 @@ pub struct TransverseNode {
     pub rod: usize,
     /// Coupling number, 1-based from the top (coupling k joins rods k and k+1).
     pub coupling: Option<usize>,
+    /// For a guide node: index of its [`GuideSpec`] in the list given to [`Mesh::build`]
+    /// (the spec whose interval holds the middle of the guided rod), so consumers (wear
+    /// factors) need not look the spec up again by depth.
+    pub guide: Option<usize>,
 }
 
 /// The transverse mesh: nodes and the interval lengths between them.
@@ -94,8 +102,8 @@ impl Mesh {
             });
         }
         let big_r = tubing_id / 2.0;
-        // Rod list: (taper, top x, length).
-        let mut rods: Vec<(usize, f64, f64)> = Vec::new();
+        // Rod list: (taper, top x, length, joints merged into its bottom).
+        let mut rods: Vec<(usize, f64, f64, usize)> = Vec::new();
         let mut top = 0.0;
         for (t, taper) in tapers.iter().enumerate() {
             if !(taper.length.is_finite() && taper.length > 0.0) {
@@ -111,13 +119,16 @@ impl Mesh {
             };
             let mut n_rods = (taper.length / lr - 1e-9).ceil().max(1.0) as usize;
             let mut last = taper.length - (n_rods - 1) as f64 * lr;
+            let mut merged = 0;
             if n_rods > 1 && last < 0.5 * spacing.min(lr) {
                 n_rods -= 1;
                 last += lr;
+                merged = 1;
             }
             for k in 0..n_rods {
-                let len = if k + 1 == n_rods { last } else { lr };
-                rods.push((t, top + k as f64 * lr, len));
+                let bottom = k + 1 == n_rods;
+                let len = if bottom { last } else { lr };
+                rods.push((t, top + k as f64 * lr, len, if bottom { merged } else { 0 }));
             }
             top += taper.length;
         }
@@ -138,7 +149,9 @@ impl Mesh {
         }
         let mut nodes: Vec<TransverseNode> = Vec::new();
         let n_rods = rods.len();
-        for (r, &(t, rtop, len)) in rods.iter().enumerate() {
+        // Node at the bottom of each rod that carries merged joints, and how many.
+        let mut merged_joints: Vec<(usize, usize)> = Vec::new();
+        for (r, &(t, rtop, len, merged)) in rods.iter().enumerate() {
             let taper = &tapers[t];
             let n_sub = ((len / spacing).round() as usize).max(1);
             let h = len / n_sub as f64;
@@ -161,8 +174,20 @@ impl Mesh {
                     nodes.push(rod_node(taper, t, r + 1, x, big_r));
                 }
             }
+            if merged > 0 {
+                merged_joints.push((nodes.len() - 1, merged));
+            }
         }
         let h: Vec<f64> = nodes.windows(2).map(|p| p[1].x - p[0].x).collect();
+        if let Some(i) = h.iter().position(|&v| !(v > 0.0 && v.is_finite())) {
+            // Cannot happen with the rod list above (every rod is at least half a spacing or
+            // a whole taper long); kept so a zero interval can never reach the solver.
+            return Err(TransverseError::BadParameter {
+                name: "mesh interval",
+                value: h[i],
+                expected: "> 0 m between consecutive nodes",
+            });
+        }
         // Masses, weights, stiffness from the intervals on each side.
         let interval_taper: Vec<usize> = (0..h.len())
             // The interval belongs to the rod of its lower node (a coupling node carries the
@@ -193,10 +218,16 @@ impl Mesh {
             }
             let node = &mut nodes[i];
             let tp = &tapers[node.taper];
-            if node.body == ContactBody::Coupling {
-                mass += tp.coupling_extra_mass();
-                volume += tp.coupling_extra_mass() / tp.density;
-            }
+            // A joint merged into this rod's bottom (pony rod shorter than half a spacing)
+            // lumps its coupling here, less than half a spacing from where it is.
+            let couplings = usize::from(node.body == ContactBody::Coupling)
+                + merged_joints
+                    .iter()
+                    .find(|&&(j, _)| j == i)
+                    .map_or(0, |&(_, k)| k);
+            let extra = couplings as f64 * tp.coupling_extra_mass();
+            mass += extra;
+            volume += extra / tp.density;
             node.tributary_length = trib;
             if node.body == ContactBody::Rod {
                 node.body_length = trib;
@@ -232,7 +263,7 @@ impl Mesh {
         big_r: f64,
         fluid_density: f64,
     ) -> Result<(), TransverseError> {
-        for g in guides {
+        for (gi, g) in guides.iter().enumerate() {
             if g.per_rod == 0 {
                 continue;
             }
@@ -277,6 +308,7 @@ impl Mesh {
                             node.radius = g.outer_diameter / 2.0;
                             node.clearance = big_r - node.radius;
                             node.body_length = g.length;
+                            node.guide = Some(gi);
                         }
                     }
                 }
@@ -316,6 +348,7 @@ impl Mesh {
                     taper: 0,
                     rod: 1,
                     coupling: None,
+                    guide: None,
                 }
             })
             .collect();
@@ -418,6 +451,7 @@ fn rod_node(taper: &RodTaper, t: usize, rod: usize, x: f64, big_r: f64) -> Trans
         taper: t,
         rod,
         coupling: None,
+        guide: None,
     }
 }
 

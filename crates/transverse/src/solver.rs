@@ -39,6 +39,11 @@ pub struct TransverseParams {
     /// 1 m/s; a blow-up kept inside the tubing by the restraint still shows here), m/s.
     /// Default 50 m/s.
     pub divergence_speed: f64,
+    /// Smallest automatic time step accepted, s ([`TransverseSolver::checked_time_step`]).
+    /// Default 10 us: the paper well's 0.5 m nodes give 3.3 ms, 0.03 m nodes about 10 us
+    /// (a million steps per 10 s cycle); below it a run would effectively never finish, and
+    /// the cause is a mesh interval far shorter than intended (a very short taper).
+    pub min_time_step: f64,
 }
 
 impl TransverseParams {
@@ -105,6 +110,7 @@ impl Default for TransverseParams {
             impact_speed_floor: 1e-3,
             divergence_factor: 10.0,
             divergence_speed: 50.0,
+            min_time_step: 1e-5,
         }
     }
 }
@@ -491,6 +497,27 @@ impl TransverseSolver {
             omega2 = omega2.max(w2);
         }
         self.params.safety * 2.8 / omega2.sqrt().max(1e-12)
+    }
+
+    /// [`Self::stable_time_step`], or an error naming the shortest mesh interval when that
+    /// step is below `params.min_time_step` (or not finite), instead of a run that never ends.
+    pub fn checked_time_step(&self, max_tension: f64) -> Result<f64, TransverseError> {
+        let dt = self.stable_time_step(max_tension);
+        if dt.is_finite() && dt >= self.params.min_time_step {
+            return Ok(dt);
+        }
+        let h = self.mesh.intervals();
+        let (i, &hmin) = h
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap_or((0, &0.0));
+        Err(TransverseError::TimeStepTooSmall {
+            dt_s: dt,
+            min_s: self.params.min_time_step,
+            x_m: self.co.x.get(i).copied().unwrap_or(0.0),
+            interval_m: hmin,
+        })
     }
 
     /// Advance to `end.time`, sub-stepping with at most `max_dt` per step (loading interpolated

@@ -770,6 +770,7 @@ fn stepped_beam(ei_ratio: f64, ra_ratio: f64, refine: usize) -> Vec<f64> {
                 taper: usize::from(i > n1),
                 rod: 1,
                 coupling: None,
+                guide: None,
             });
         }
         let mesh = Mesh::from_nodes(nodes).unwrap();
