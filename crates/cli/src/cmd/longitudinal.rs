@@ -26,7 +26,7 @@ pub struct Args {
     pub out: PathBuf,
     /// Run exactly N pumping cycles (the last one is recorded) instead of running until the
     /// cycle repeats (well.toml longitudinal.periodic_tolerance, at most max_cycles).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub cycles: Option<u32>,
 }
 

@@ -22,20 +22,20 @@ pub struct Args {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Operating years after which the tubing wall loss is shown.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub year: f64,
     /// Transverse cycles simulated from rest (wear and statistics from the last).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     pub cycles: u32,
     /// Side load per coupling above which rod guides are recommended, with its unit
     /// (e.g. "200 lbf", "900 N"); default: the well's wear.guide_threshold.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub guide_threshold: Option<String>,
     /// Skip the re-run with the recommended guides.
     #[arg(long)]
     pub no_guide_comparison: bool,
     /// Transverse model 1, 2 or 3 (default: the well's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub model: Option<u8>,
 }
 

@@ -41,19 +41,19 @@ pub struct Args {
     #[arg(long)]
     pub model: Option<String>,
     /// Transverse cycles simulated from rest; statistics come from the last.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
     pub cycles: u32,
     /// Snapshot time within the recorded cycle, s from the top of the stroke (repeatable).
-    #[arg(long = "snapshot")]
+    #[arg(long = "snapshot", allow_negative_numbers = true)]
     pub snapshots: Vec<f64>,
     /// Monitored depth, m (rod coordinate = MD at the bottom of the stroke; repeatable).
-    #[arg(long = "monitor")]
+    #[arg(long = "monitor", allow_negative_numbers = true)]
     pub monitors: Vec<f64>,
     /// Contact force rule: physical (default, erratum 7) or paper (eq. 30 as printed).
     #[arg(long)]
     pub contact_rule: Option<String>,
     /// Transverse time step, s (default: from the RK4 stability limit).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub time_step: Option<f64>,
     /// Also write the Markdown comparison with the seed's tables to this file (--model all).
     #[arg(long)]
@@ -70,6 +70,15 @@ fn failed(e: SimError) -> CliError {
             CliError::Input(i)
         }
         SimError::BadOption { .. } => CliError::Usage(e.to_string()),
+        // A step the user asked for (--time-step or transverse.time_step) that RK4 cannot
+        // take is bad input, not a failed run.
+        SimError::Transverse(rodwear_transverse::TransverseError::UnstableStep {
+            dt_s,
+            limit_s,
+        }) => CliError::Usage(format!(
+            "--time-step / transverse.time_step: {dt_s} s exceeds the RK4 stability limit \
+             {limit_s:.6} s of this well's mesh; use a smaller step or leave it out"
+        )),
         other => CliError::Failed(other.to_string()),
     }
 }
@@ -80,17 +89,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     for &t in &args.snapshots {
         if !(t.is_finite() && t >= 0.0) {
-            return Err(CliError::Usage(format!("--snapshot {t}: a time >= 0 s")));
+            return Err(CliError::Usage(format!(
+                "--snapshot {t}: must be a time >= 0 s from the top of the stroke"
+            )));
         }
     }
     for &m in &args.monitors {
         if !(m.is_finite() && m >= 0.0) {
-            return Err(CliError::Usage(format!("--monitor {m}: a depth >= 0 m")));
+            return Err(CliError::Usage(format!(
+                "--monitor {m}: must be a rod coordinate >= 0 m"
+            )));
         }
     }
     if let Some(dt) = args.time_step {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(CliError::Usage(format!("--time-step {dt}: a step > 0 s")));
+            return Err(CliError::Usage(format!(
+                "--time-step {dt}: must be a step > 0 s"
+            )));
         }
     }
     let well = load_well(&args.well)?;
@@ -124,6 +139,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         return Err(CliError::Usage(
             "--paper-comparison needs --model all".into(),
         ));
+    }
+    let string_length = well.rod_string_length();
+    for &m in &args.monitors {
+        if m > string_length {
+            return Err(CliError::Usage(format!(
+                "--monitor {m}: below the pump (the rod string ends at {string_length:.2} m)"
+            )));
+        }
     }
     let period = well.unit.period();
     for &t in &args.snapshots {

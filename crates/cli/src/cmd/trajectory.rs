@@ -35,7 +35,7 @@ pub struct Args {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// MD spacing of trajectory.csv, with a unit ("1 m", "0.5m", "10 ft").
-    #[arg(long, default_value = "1 m")]
+    #[arg(long, default_value = "1 m", allow_hyphen_values = true)]
     pub spacing: String,
 }
 
