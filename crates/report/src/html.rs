@@ -40,6 +40,14 @@ fn vo(key: &str, value: Option<f64>) -> String {
     value.map_or_else(|| "n/a".to_string(), |x| v(key, x))
 }
 
+/// " at MD x m" for the largest side load, or why there is no such depth.
+fn at_md(md: Option<f64>) -> String {
+    md.map_or_else(
+        || ", with no coupling touching the tubing".to_string(),
+        |m| format!(" at MD {} m", v("max_side_load_md_m", m)),
+    )
+}
+
 fn vi(key: &str, value: usize) -> String {
     format!("<span class=\"v\" data-key=\"{key}\">{value}</span>")
 }
@@ -210,7 +218,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     let _ = writeln!(
         o,
         "<p><b>Inputs that drive the life:</b> tubing wear factor {} 1/psi against couplings, {} 1/psi against the rod body (coupling wear factor {} 1/psi); \
-         stroke {} m at {} strokes/min, running {} of the year ({} cycles per year); largest side load per coupling {} N ({} lbf) at MD {} m; \
+         stroke {} m at {} strokes/min, running {} of the year ({} cycles per year); largest side load per coupling {} N ({} lbf){}; \
          tubing {} mm ID / {} mm OD, yield strength {} MPa. The life scales as 1 / (wear factor &times; side load &times; stroke &times; speed &times; runtime).</p>",
         v("inputs.tubing_wear_factor_per_psi", i.tubing_wear_factor_per_psi),
         v("inputs.rod_body_wear_factor_per_psi", i.rod_body_wear_factor_per_psi),
@@ -221,7 +229,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         v("inputs.cycles_per_year", i.cycles_per_year),
         v("max_side_load_per_coupling_n", s.max_side_load_per_coupling_n),
         v("max_side_load_per_coupling_lbf", s.max_side_load_per_coupling_lbf),
-        vo("max_side_load_md_m", s.max_side_load_md_m),
+        at_md(s.max_side_load_md_m),
         v("inputs.tubing_id_mm", i.tubing_id_mm),
         v("inputs.tubing_od_mm", i.tubing_od_mm),
         v("inputs.yield_strength_mpa", i.yield_strength_mpa),
@@ -426,13 +434,14 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
             .to_svg(),
         "Time-mean contact force of each rod joint (coupling, rod body and guides of the joint), at the coupling's mean MD.",
     );
-    let _ = writeln!(
+    let _ =
+        writeln!(
         o,
-        "<p>Guide threshold {} N ({} lbf). Largest side load per coupling {} N at MD {} m.</p></section>",
+        "<p>Guide threshold {} N ({} lbf). Largest side load per coupling {} N{}.</p></section>",
         v("guide_threshold_n", s.guide_threshold_n),
         v("guide_threshold_lbf", s.guide_threshold_lbf),
         v("max_side_load_per_coupling_n", s.max_side_load_per_coupling_n),
-        vo("max_side_load_md_m", s.max_side_load_md_m)
+        at_md(s.max_side_load_md_m)
     );
 
     // Contact map.
@@ -576,8 +585,10 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
             )
         );
     }
-    o.push_str(
-        "</table><p class=\"small\">Worst 0.5 m bins at least 9 m (one rod) apart.</p></section>\n",
+    let _ = writeln!(
+        o,
+        "</table><p class=\"small\">Worst 0.5 m bins at least one rod joint ({} m) apart.</p></section>",
+        v("critical_depths_separation_m", s.critical_depths_separation_m)
     );
 
     // Guides.

@@ -182,6 +182,9 @@ pub struct Summary {
     pub inputs: WearInputs,
     pub deviation_sections: Vec<DeviationSection>,
     pub critical_depths: Vec<CriticalEntry>,
+    /// Least MD between two entries of `critical_depths`, m: the longest rod joint of the
+    /// string, so that each entry is a different joint's groove.
+    pub critical_depths_separation_m: f64,
     pub recommended_guides: Vec<GuideEntry>,
     pub with_guides: Option<WithGuides>,
 }
@@ -217,8 +220,9 @@ pub fn summarize(input: &ReportInput) -> Summary {
     let od = wear.outer_diameter;
     let period = input.run.period;
 
+    let separation = well.rods.iter().map(|t| t.rod_length).fold(0.0, f64::max);
     let critical_depths = wear
-        .most_critical(10, 9.0)
+        .most_critical(10, separation)
         .into_iter()
         .enumerate()
         .map(|(k, b)| CriticalEntry {
@@ -299,7 +303,8 @@ pub fn summarize(input: &ReportInput) -> Summary {
         ) / 1e6),
         max_side_load_per_coupling_n: r(max_load.map_or(0.0, |c| c.side_load)),
         max_side_load_per_coupling_lbf: r(max_load.map_or(0.0, |c| c.side_load / LBF)),
-        max_side_load_md_m: max_load.map(|c| r(c.mean_md)),
+        // No depth for a largest side load of zero (nothing touches the tubing).
+        max_side_load_md_m: max_load.filter(|c| c.side_load > 0.0).map(|c| r(c.mean_md)),
         max_coupling_radial_wear_mm_per_year: r(loads
             .iter()
             .map(|c| c.radial_loss_per_year)
@@ -334,6 +339,7 @@ pub fn summarize(input: &ReportInput) -> Summary {
         },
         deviation_sections: sections,
         critical_depths,
+        critical_depths_separation_m: r(separation),
         recommended_guides,
         with_guides,
     }
