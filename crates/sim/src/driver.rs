@@ -507,7 +507,9 @@ pub fn run_with(
         None => dt_stable,
     };
     // Whole number of steps per sample interval.
-    let sub = (sample_dt / dt).ceil().max(1.0) as usize;
+    // (A relative tolerance so that a requested step dividing the interval is kept: 0.01 /
+    // 0.002 is 5.000000000000001 in floating point.)
+    let sub = (sample_dt / dt * (1.0 - 1e-9)).ceil().max(1.0) as usize;
     let dt = sample_dt / sub as f64;
 
     let t_rec = (opts.cycles - 1) as f64 * period;

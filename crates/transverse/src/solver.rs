@@ -535,7 +535,10 @@ impl TransverseSolver {
                 to_s: end.time,
             });
         }
-        let steps = (span / max_dt).ceil().max(1.0) as usize;
+        // Relative tolerance: a span that is a whole number of max_dt up to rounding (the
+        // driver's `sample_dt / sub`, or times k * sample_dt) must not get an extra, shorter
+        // step; alternating step lengths showed as a 10 % sawtooth in resting contact forces.
+        let steps = (span / max_dt * (1.0 - 1e-9)).ceil().max(1.0) as usize;
         if steps == 1 {
             self.step(end)?;
             observer(&self.frame());

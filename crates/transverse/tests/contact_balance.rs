@@ -149,3 +149,32 @@ fn contact_impulse_balances_the_weight_with_couplings_while_pumping() {
     assert!(err_low.abs() < 1e-3, "{err_low}");
     assert!(err_mag.abs() < 1e-3, "{err_mag}");
 }
+
+/// `advance` over spans that are whole multiples of the step up to rounding (sample times
+/// `k * 0.005` s, step `0.005 / 2`) takes exactly that many equal steps: an extra, shorter
+/// step would alternate step lengths, which showed as a 10 % sawtooth in resting forces.
+#[test]
+fn advance_takes_whole_steps_without_an_extra_short_one() {
+    let mesh = Mesh::build(&[taper(27.0)], &[], 0.062, 900.0, 0.5).unwrap();
+    let n = mesh.len();
+    let geometry = GeometryTable::constant(30.0, GeometrySample::default());
+    let init = NodalAxial::uniform(n, 0.0, 0.0, 1e4);
+    let mut s = TransverseSolver::new(mesh, geometry, Default::default(), &init).unwrap();
+    let (sample, sub) = (0.005, 2usize);
+    let dt = sample / sub as f64;
+    let mut steps = Vec::new();
+    for k in 1..=1000 {
+        let end = NodalAxial::uniform(n, k as f64 * sample, 0.0, 1e4);
+        s.advance(&end, dt, &mut |f| steps.push(f.dt)).unwrap();
+    }
+    assert_eq!(steps.len(), 1000 * sub);
+    let worst = steps
+        .iter()
+        .map(|h| (h / dt - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "advance: {} steps, largest relative deviation from dt {worst:.1e}",
+        steps.len()
+    );
+    assert!(worst < 1e-9, "{worst}");
+}
