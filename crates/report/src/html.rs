@@ -321,11 +321,24 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     .line("DLS", pool_max_x(&dls, MAX_POINTS))
     .invert_y()
     .size(520.0, 520.0);
+    // Reference-line labels sit just above their line: where the critical depth is close to a
+    // section top (within 4 % of the MD axis) one label names both, so that they do not overlap.
+    let md_span = t.last().map_or(1.0, |r| r.md.abs().max(1.0));
+    let near = |a: f64, b: f64| (a - b).abs() < 0.04 * md_span;
+    let mut critical_label = s.critical_md_m.map(|md| (md, "critical depth".to_string()));
     for sec in &s.deviation_sections {
-        dls_plot = dls_plot.hline(sec.from_md_m, &format!("section {} top", sec.number));
+        let mut label = format!("section {} top", sec.number);
+        if let Some((md, _)) = critical_label
+            .as_ref()
+            .filter(|(md, _)| near(*md, sec.from_md_m))
+        {
+            label = format!("{label}; critical depth {md:.0} m");
+            critical_label = Some((*md, String::new()));
+        }
+        dls_plot = dls_plot.hline(sec.from_md_m, &label);
     }
-    if let Some(md) = s.critical_md_m {
-        dls_plot = dls_plot.hline(md, "critical depth");
+    if let Some((md, label)) = critical_label {
+        dls_plot = dls_plot.hline(md, &label);
     }
     o.push_str("<div class=\"grid\">");
     figure(&mut o, &dls_plot.to_svg(), "Dogleg severity of the survey against MD; deviation sections (DLS >= 1 deg/30 m) and the critical depth marked.");
