@@ -285,8 +285,9 @@ struct Summary<'a> {
     cycles: u32,
     period_s: f64,
     time_step_s: f64,
-    /// Years; text so that an infinite life (`inf`, no wear) survives JSON.
-    tubing_life_years: String,
+    /// Years; `null` where no wear is predicted (an infinite life), as in the summary.json
+    /// of `rodwear report` (batch.csv writes `inf`).
+    tubing_life_years: Option<f64>,
     critical_md_m: Option<f64>,
     peak_polished_rod_load_n: f64,
     min_polished_rod_load_n: f64,
@@ -312,7 +313,7 @@ fn write_outputs(
         cycles: r.cycles,
         period_s: r.period_s,
         time_step_s: r.time_step_s,
-        tubing_life_years: fmt_num(m.tubing_life_years),
+        tubing_life_years: Some(m.tubing_life_years).filter(|l| l.is_finite()),
         critical_md_m: m.critical_md_m,
         peak_polished_rod_load_n: m.peak_polished_rod_load_n,
         min_polished_rod_load_n: r
