@@ -862,7 +862,13 @@ fn findings(results: &[RunResult]) -> String {
                 .next()
                 .unwrap_or(9.0);
             let euler = 4.0 * std::f64::consts::PI.powi(2) * ei / (span * span);
-            let _ = writeln!(s, "- Compression in our reconstruction: the effective force goes negative below {:.0} m at some time of the cycle, down to {:.0} N at the pump (its friction), against {:.0} N, the Euler load of one {span:.0} m rod span clamped at its couplings. The seed's Fig. 4(c) shows a longer, deeper compressed section; where our bottom section does not vibrate more on the downstroke, this is why: our compression is too weak to buckle the spans between couplings.", l.x_m[first], min_f, euler);
+            // The conclusion depends on the numbers: say the one that holds.
+            let verdict = if -min_f > euler {
+                "at the pump the compression exceeds that load, so the bottom spans can buckle between their couplings on the downstroke; the seed's Fig. 4(c) shows a longer compressed section"
+            } else {
+                "the seed's Fig. 4(c) shows a longer, deeper compressed section; where our bottom section does not vibrate more on the downstroke, this is why: our compression is too weak to buckle the spans between couplings"
+            };
+            let _ = writeln!(s, "- Compression in our reconstruction: the effective force goes negative below {:.0} m at some time of the cycle, down to {:.0} N at the pump (its friction), against {:.0} N, the Euler load of one {span:.0} m rod span clamped at its couplings: {verdict}.", l.x_m[first], min_f, euler);
         }
     }
     if let (Some(r1), Some(r3)) = (get(1), get(3)) {
