@@ -91,6 +91,18 @@
 //! `dt = 0.9 * 2.8 / omega_max` (RK4's stability interval on the imaginary axis is 2 sqrt 2).
 //! For the paper well (0.5 m nodes, 68 kN peak tension) that is 3.3 ms.
 //!
+//! Convergence in dt (paper-example, model 1, 2 cycles, `--time-step`; measured): the mean
+//! contact force is 16.926 / 16.932 / 16.932 / 16.935 / 16.937 N/m at 2.5 / 1.25 / 0.625 /
+//! 0.3125 / 0.156 ms (within 0.07 %: the contact impulse is the momentum the restraint
+//! removes, whatever the step), the largest per-coupling mean side load 591.8 / 597.2 /
+//! 598.4 / 598.6 / 598.7 N (second order: differences 5.4, 1.2, 0.29, 0.07 N), and the peak
+//! contact force 2192 / 2228 / 2235 / 2239 / 2242 N/m, converging from below at about first
+//! order at small dt (a sustained coupling load; the restraint is a projection after each
+//! RK step, a first-order splitting, and the step-mean force filters the ~100 Hz span
+//! vibration riding on it at large dt). The peak is a step mean: an impact's impulse is
+//! spread over t_s, so with dt > t_s a step reports impulse / dt, below the impulse / t_s
+//! of eq. (28). Wear reads the step means (force x dt is the booked impulse either way).
+//!
 //! # Errata of the seed (physics.md section 3) and what this crate does
 //!
 //! 1. Eq. (3) torsion garbled: not used here; the Bishop components come from the smooth
