@@ -659,6 +659,17 @@ pub fn parse_well(
             }
         };
         last_length_line = length.line;
+        // A joint longer than its taper would leave the taper without couplings.
+        if rod_len.si > length.si * (1.0 + 1e-9) {
+            return Err(cx.err_line(
+                rod_len.line,
+                &rod_len.field,
+                format!(
+                    "{} is longer than the taper ({}): a taper holds at least one rod",
+                    rod_len.text, length.text
+                ),
+            ));
+        }
         let cd = match &r.coupling_diameter {
             Some(q) => cx.q(q, &f("coupling_diameter"), Dimension::Length)?,
             None => match d::api_coupling_diameter(dia.si) {

@@ -93,6 +93,16 @@ fn map_error(e: ReportError) -> CliError {
     match e {
         ReportError::Input(i) => CliError::Input(i),
         ReportError::Option(m) => CliError::Usage(m),
+        // Bad input the simulation found keeps exit status 2, with the well named.
+        ReportError::Sim {
+            well,
+            phase,
+            source,
+        } => match super::simulate::failed(*source) {
+            CliError::Input(i) => CliError::Input(i),
+            CliError::Usage(m) => CliError::Usage(format!("{well}: {m}")),
+            CliError::Failed(m) => CliError::Failed(format!("{well}: {phase}: {m}")),
+        },
         other => CliError::Failed(other.to_string()),
     }
 }

@@ -63,7 +63,10 @@ pub struct Args {
     pub out: PathBuf,
 }
 
-fn failed(e: SimError) -> CliError {
+/// The CLI error of a failed simulation: bad input (exit 2) where the cause is something the
+/// user set (the well's files, an option, a time step or node spacing RK4 cannot work with),
+/// else a failed run (exit 1).
+pub(crate) fn failed(e: SimError) -> CliError {
     match e {
         SimError::Input(i) => CliError::Input(i),
         SimError::Longitudinal(rodwear_longitudinal::LongitudinalError::Input(i)) => {
@@ -78,6 +81,12 @@ fn failed(e: SimError) -> CliError {
         }) => CliError::Usage(format!(
             "--time-step / transverse.time_step: {dt_s} s exceeds the RK4 stability limit \
              {limit_s:.6} s of this well's mesh; use a smaller step or leave it out"
+        )),
+        // A node spacing so fine that the explicit step falls below the accepted minimum.
+        SimError::Transverse(
+            ref t @ rodwear_transverse::TransverseError::TimeStepTooSmall { .. },
+        ) => CliError::Usage(format!(
+            "transverse.node_spacing (or a short taper): {t}; use a coarser node_spacing"
         )),
         other => CliError::Failed(other.to_string()),
     }

@@ -1,0 +1,81 @@
+//! Well files a user can get wrong that the parsers or the simulation must turn into exit
+//! status 2 with one message naming the file, line and field, writing nothing.
+
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A copy of the paper-example well in `dir` with `edit` applied to its well.toml.
+fn edited_well(dir: &Path, edit: impl Fn(&str) -> String) -> PathBuf {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../wells/paper-example");
+    let w = dir.join("w");
+    std::fs::create_dir_all(&w).unwrap();
+    std::fs::copy(src.join("survey.csv"), w.join("survey.csv")).unwrap();
+    let toml = std::fs::read_to_string(src.join("well.toml")).unwrap();
+    let edited = edit(&toml);
+    assert_ne!(edited, toml, "the edit changed nothing");
+    std::fs::write(w.join("well.toml"), edited).unwrap();
+    w
+}
+
+/// 1-based line of the first line of well.toml starting with `key`.
+fn line_of(well: &Path, key: &str) -> usize {
+    let t = std::fs::read_to_string(well.join("well.toml")).unwrap();
+    t.lines().position(|l| l.starts_with(key)).unwrap() + 1
+}
+
+fn run(cmd: &str, well: &Path, out: &Path) -> (Option<i32>, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .args([cmd, well.to_str().unwrap(), "--cycles", "1", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn rod_joint_longer_than_its_taper_is_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = edited_well(dir.path(), |t| {
+        t.replacen("rod_length = \"9 m\"", "rod_length = \"2000 m\"", 1)
+    });
+    let line = line_of(&w, "rod_length");
+    for cmd in ["longitudinal", "simulate"] {
+        let out = dir.path().join(cmd);
+        let (code, err) = run(cmd, &w, &out);
+        assert_eq!(code, Some(2), "{cmd}: {err}");
+        assert!(
+            err.starts_with("error: ")
+                && err.contains(&format!("well.toml:{line}: rods[0].rod_length")),
+            "{cmd}: {err}"
+        );
+        assert!(err.contains("longer than the taper"), "{cmd}: {err}");
+        assert!(!out.exists(), "{cmd} wrote output");
+    }
+}
+
+#[test]
+fn node_spacing_too_fine_for_the_explicit_step_is_bad_input() {
+    // 1 cm nodes: the RK4 limit (proportional to spacing squared) falls far below the
+    // accepted minimum step. That is the user's choice of node_spacing, not a failed run.
+    let dir = tempfile::tempdir().unwrap();
+    let w = edited_well(dir.path(), |t| {
+        t.replacen("node_spacing = \"0.5 m\"", "node_spacing = \"1 cm\"", 1)
+    });
+    for cmd in ["simulate", "report"] {
+        let out = dir.path().join(cmd);
+        let (code, err) = run(cmd, &w, &out);
+        assert_eq!(code, Some(2), "{cmd}: {err}");
+        let last = err.lines().last().unwrap();
+        assert!(
+            last.starts_with("error: ") && last.contains("node_spacing"),
+            "{cmd}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{cmd}: {err}");
+        assert!(!out.exists(), "{cmd} wrote output");
+    }
+}
