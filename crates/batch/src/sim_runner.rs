@@ -29,8 +29,10 @@ use crate::runner::{Prepared, RunError, RunMetrics, Runner};
 use crate::table::fmt_num;
 
 /// Runs `rodwear_sim::run` with default options (no snapshots or monitors), the manifest's
-/// cycles. `Cycles::Periodic` keeps the simulation's default number of transverse cycles
-/// (the longitudinal model is always iterated to its periodic state first).
+/// cycles. `Cycles::Periodic` runs transverse cycles until the cycle repeats
+/// ([`rodwear_sim::PeriodicCriterion`]'s default: per-node mean contact force within 1 %
+/// between consecutive cycles, at most 10 cycles); the longitudinal model is always iterated
+/// to its periodic state first.
 #[derive(Debug, Clone, Default)]
 pub struct SimRunner {
     /// Options for every run; `cycles` is replaced by the manifest's.
@@ -44,8 +46,11 @@ impl SimRunner {
 
     fn options_for(&self, spec: &RunSpec) -> SimOptions {
         let mut o = self.options.clone();
-        if let Cycles::Count(n) = spec.cycles {
-            o.cycles = n;
+        match spec.cycles {
+            Cycles::Count(n) => o.cycles = n,
+            Cycles::Periodic => {
+                o.until_periodic = Some(o.until_periodic.unwrap_or_default());
+            }
         }
         o
     }

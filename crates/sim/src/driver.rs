@@ -18,7 +18,8 @@ use rodwear_well::{ContactBody, ContactForceRule, Trajectory, TransverseModel, W
 
 use crate::error::SimError;
 use crate::result::{
-    ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, RunResult, SideLoad,
+    ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, PeriodicState, RunResult,
+    SideLoad,
 };
 
 /// Options of a run, beside what the well says. `None` fields take the well's value.
@@ -43,6 +44,32 @@ pub struct SimOptions {
     pub map_samples_per_cycle: usize,
     /// Set up the wear accumulator. Default true.
     pub wear: bool,
+    /// Run transverse cycles until the cycle repeats instead of a fixed `cycles`: see
+    /// [`PeriodicCriterion`]. None (default): exactly `cycles` cycles.
+    pub until_periodic: Option<PeriodicCriterion>,
+}
+
+/// When the transverse cycle counts as repeating: the per-node cycle-mean contact force of
+/// two consecutive cycles differs by less than `tolerance`, relative, in the L1 norm over all
+/// nodes (the quantity the wear model integrates). The cycle after the first repeat is
+/// recorded; at most `max_cycles` cycles in all (the last recorded even if not repeating,
+/// which [`RunResult::periodic`] reports).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicCriterion {
+    /// Relative L1 change of the per-node mean contact force between consecutive cycles.
+    /// Default 0.01.
+    pub tolerance: f64,
+    /// Most cycles simulated, recorded one included (>= 3). Default 10.
+    pub max_cycles: u32,
+}
+
+impl Default for PeriodicCriterion {
+    fn default() -> Self {
+        PeriodicCriterion {
+            tolerance: 0.01,
+            max_cycles: 10,
+        }
+    }
 }
 
 impl Default for SimOptions {
@@ -57,6 +84,7 @@ impl Default for SimOptions {
             depth_bins: 20,
             map_samples_per_cycle: 1000,
             wear: true,
+            until_periodic: None,
         }
     }
 }
@@ -400,6 +428,22 @@ pub fn run_with(
             expected: "at least 1",
         });
     }
+    if let Some(p) = opts.until_periodic {
+        if !(p.tolerance > 0.0 && p.tolerance.is_finite()) {
+            return Err(SimError::BadOption {
+                name: "periodic tolerance",
+                value: p.tolerance.to_string(),
+                expected: "a positive relative change",
+            });
+        }
+        if p.max_cycles < 3 {
+            return Err(SimError::BadOption {
+                name: "max cycles",
+                value: p.max_cycles.to_string(),
+                expected: "at least 3 (two cycles to compare, one to record)",
+            });
+        }
+    }
     let period = cycle.period();
     if !(period > 0.0 && period.is_finite()) {
         return Err(SimError::BadOption {
@@ -512,8 +556,62 @@ pub fn run_with(
     let sub = (sample_dt / dt * (1.0 - 1e-9)).ceil().max(1.0) as usize;
     let dt = sample_dt / sub as f64;
 
-    let t_rec = (opts.cycles - 1) as f64 * period;
-    let t_end = opts.cycles as f64 * period;
+    // Warm-up: the cycles before the recorded one. With a fixed count, `cycles - 1` of them;
+    // until periodic, until two consecutive cycles give the same per-node mean contact force.
+    let started = Instant::now();
+    let max_warm = match opts.until_periodic {
+        Some(p) => p.max_cycles - 1,
+        None => opts.cycles - 1,
+    };
+    let progress_total = (max_warm as usize + 1) * samples;
+    let mut end = initial.clone();
+    let mut k_global = 0usize;
+    let mut warm_cycles = 0u32;
+    let mut previous_mean: Option<Vec<f64>> = None;
+    let mut periodic = PeriodicState {
+        required: opts.until_periodic.is_some(),
+        reached: false,
+        last_change: None,
+    };
+    while warm_cycles < max_warm {
+        let mut mean = vec![0.0; n];
+        for _ in 0..samples {
+            k_global += 1;
+            let t = k_global as f64 * sample_dt;
+            end.fill_from_snapshot(&cycle.snapshot(t.rem_euclid(period)), &mesh);
+            end.time = t;
+            let mut observe = |f: &StepFrame<'_>| {
+                for (m, &q) in mean.iter_mut().zip(f.force_per_length) {
+                    *m += q * f.dt;
+                }
+            };
+            solver.advance(&end, dt * 1.000_000_1, &mut observe)?;
+            if k_global.is_multiple_of(200) {
+                progress(Progress {
+                    phase: "transverse",
+                    fraction: k_global as f64 / progress_total as f64,
+                });
+            }
+        }
+        warm_cycles += 1;
+        if let Some(p) = opts.until_periodic {
+            if let Some(prev) = &previous_mean {
+                let diff: f64 = mean.iter().zip(prev).map(|(a, b)| (a - b).abs()).sum();
+                let norm: f64 = mean.iter().map(|a| a.abs()).sum();
+                let change = if norm > 0.0 { diff / norm } else { 0.0 };
+                periodic.last_change = Some(change);
+                if change < p.tolerance {
+                    periodic.reached = true;
+                    break;
+                }
+            }
+            previous_mean = Some(mean);
+        }
+    }
+    let cycles_run = warm_cycles + 1;
+
+    let t_rec = warm_cycles as f64 * period;
+    let t_end = cycles_run as f64 * period;
     let mut node_rec = NodeStatsRecorder::new(&mesh, t_rec, t_end);
     let map_samples = opts.map_samples_per_cycle.max(1);
     let mut map_rec = ContactMapRecorder::new(n, t_rec, period / map_samples as f64, map_samples);
@@ -530,15 +628,13 @@ pub fn run_with(
     let mut rod_any = vec![false; mesh.rod_count() + 1];
     let mut impacts_before_rec = 0u64;
 
-    let started = Instant::now();
-    let total_samples = opts.cycles as usize * samples;
-    let mut end = initial.clone();
     let mut err: Option<SimError> = None;
-    for k in 1..=total_samples {
+    for j in 1..=samples {
+        let k = k_global + j;
         let t = k as f64 * sample_dt;
         end.fill_from_snapshot(&cycle.snapshot(t.rem_euclid(period)), &mesh);
         end.time = t;
-        if k == (opts.cycles as usize - 1) * samples + 1 {
+        if j == 1 {
             impacts_before_rec = solver.impacts();
         }
         let nodes = mesh.nodes();
@@ -600,10 +696,10 @@ pub fn run_with(
             err = Some(e.into());
             break;
         }
-        if k % 200 == 0 {
+        if k.is_multiple_of(200) {
             progress(Progress {
                 phase: "transverse",
-                fraction: k as f64 / total_samples as f64,
+                fraction: (warm_cycles as usize * samples + j) as f64 / progress_total as f64,
             });
         }
     }
@@ -676,7 +772,8 @@ pub fn run_with(
         contact_rule: rule,
         time_step_s: dt,
         period_s: period,
-        cycles: opts.cycles,
+        cycles: cycles_run,
+        periodic,
         nodes: mesh.nodes().to_vec(),
         node_stats,
         cycle_table,

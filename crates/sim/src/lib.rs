@@ -60,12 +60,13 @@ mod error;
 mod result;
 
 pub use driver::{
-    compare, geometry_table, run, run_with, AxialCycle, Drive, Outputs, Progress, SimOptions,
-    Simulation,
+    compare, geometry_table, run, run_with, AxialCycle, Drive, Outputs, PeriodicCriterion,
+    Progress, SimOptions, Simulation,
 };
 pub use error::SimError;
 pub use result::{
-    ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, RunResult, SideLoad,
+    ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, PeriodicState, RunResult,
+    SideLoad,
 };
 
 pub use rodwear_transverse::stats::{

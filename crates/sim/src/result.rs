@@ -83,6 +83,18 @@ pub struct LongitudinalCycle {
     pub max_effective_force_n: Vec<f64>,
 }
 
+/// Outcome of the periodic criterion of a run ([`crate::PeriodicCriterion`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PeriodicState {
+    /// The run was asked to go on until the cycle repeats.
+    pub required: bool,
+    /// Two consecutive cycles agreed within the tolerance before the recorded one.
+    pub reached: bool,
+    /// Relative change of the per-node mean contact force between the last two warm-up
+    /// cycles (None: fewer than two warm-up cycles).
+    pub last_change: Option<f64>,
+}
+
 /// Everything one run (one model) produces. Times are s from the start of the recorded
 /// (last) cycle, which starts at the top of the stroke.
 #[derive(Debug, Clone)]
@@ -96,6 +108,8 @@ pub struct RunResult {
     pub period_s: f64,
     /// Transverse cycles simulated (statistics from the last).
     pub cycles: u32,
+    /// Whether the transverse cycle was required to repeat, and whether it did.
+    pub periodic: PeriodicState,
     /// The transverse nodes.
     pub nodes: Vec<TransverseNode>,
     /// Per-node statistics over the recorded cycle.
