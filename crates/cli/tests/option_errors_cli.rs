@@ -79,3 +79,24 @@ fn negative_values_reach_rodwears_checks() {
     assert_input_error(&["trajectory", w, "--spacing", "-1 m"], "--spacing");
     assert_input_error(&["longitudinal", w, "--cycles", "-1"], "--cycles");
 }
+
+#[test]
+fn paper_comparison_is_only_for_the_paper_example_well() {
+    // The seed's Tables 1 and 3 belong to its example well; beside any other well's
+    // numbers they would mislead.
+    let w = well("s-shaped");
+    let dir = tempfile::tempdir().unwrap();
+    let md = dir.path().join("cmp.md");
+    assert_input_error(
+        &[
+            "simulate",
+            w.to_str().unwrap(),
+            "--model",
+            "all",
+            "--paper-comparison",
+            md.to_str().unwrap(),
+        ],
+        "--paper-comparison",
+    );
+    assert!(!md.exists());
+}

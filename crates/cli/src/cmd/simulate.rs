@@ -149,6 +149,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "--paper-comparison needs --model all".into(),
         ));
     }
+    // The comparison sets our numbers beside the seed's Tables 1 and 3, which belong to the
+    // seed's example well only: on any other well the document would mislead.
+    if args.paper_comparison.is_some() && well.name != "paper-example" {
+        return Err(CliError::Usage(format!(
+            "--paper-comparison: compares with the seed's tables of its example well; {} is the well \"{}\", not paper-example",
+            args.well.display(),
+            well.name
+        )));
+    }
     let string_length = well.rod_string_length();
     for &m in &args.monitors {
         if m > string_length {
