@@ -120,3 +120,46 @@ fn bad_input_exits_2_and_writes_nothing() {
         assert!(!out.join("nodes.csv").exists());
     }
 }
+
+#[test]
+fn a_rerun_into_the_same_folder_leaves_only_its_own_outputs() {
+    // --model all with a snapshot, then model 1 alone: the per-model files and the snapshot
+    // of the first run must not linger beside the second run's summary.json.
+    let dir = tempfile::tempdir().unwrap();
+    let w = well("s-shaped");
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let w = w.to_str().unwrap();
+    let o = simulate(
+        &[w, "--model", "all", "--cycles", "1", "--snapshot", "1"],
+        &out,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("nodes_model2.csv").exists());
+    assert!(out.join("snapshot_1s_model3.svg").exists());
+    let o = simulate(&[w, "--model", "1", "--cycles", "1"], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    let wrote: Vec<String> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .filter_map(|l| l.strip_prefix("wrote "))
+        .map(|p| {
+            Path::new(p)
+                .file_name()
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    let mut expected = wrote.clone();
+    expected.push("notes.txt".into());
+    expected.sort();
+    assert_eq!(names, expected);
+    assert!(wrote.contains(&"nodes.csv".to_string()));
+}

@@ -236,12 +236,59 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         (Some(_), Some(c)) => Some(paper_comparison(args, &results, c, literal.as_deref())),
         _ => None,
     };
-    for path in out.commit()? {
+    let written = out.commit()?;
+    remove_stale(&args.out, &written)?;
+    for path in written {
         println!("wrote {}", path.display());
     }
     if let (Some(path), Some(text)) = (&args.paper_comparison, comparison_text) {
         write_whole(path, &text)?;
         println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// Whether `name` is a file `rodwear simulate` writes (with any model suffix, snapshot time
+/// or monitored depth).
+fn is_simulate_output(name: &str) -> bool {
+    let Some((stem, ext)) = name.rsplit_once('.') else {
+        return false;
+    };
+    let stem = match stem.rsplit_once("_model") {
+        Some((s, n)) if matches!(n, "1" | "2" | "3") => s,
+        _ => stem,
+    };
+    match ext {
+        "csv" => {
+            matches!(stem, "nodes" | "couplings" | "rods")
+                || (stem.starts_with("snapshot_") && stem.ends_with('s'))
+                || (stem.starts_with("monitor_") && stem.ends_with('m'))
+        }
+        "svg" => {
+            matches!(
+                stem,
+                "contact_force" | "distance" | "contact_map" | "contact_force_models"
+            ) || (stem.starts_with("snapshot_") && stem.ends_with('s'))
+                || (stem.starts_with("monitor_") && stem.ends_with('m'))
+        }
+        _ => false,
+    }
+}
+
+/// Remove the files an earlier `rodwear simulate` left in `out` that this run did not write
+/// (other models, snapshots or monitors), so that the folder holds one run's outputs and
+/// matches its summary.json. Other files in the folder are left alone.
+fn remove_stale(out: &Path, written: &[PathBuf]) -> Result<(), CliError> {
+    let keep: Vec<&std::ffi::OsStr> = written.iter().filter_map(|p| p.file_name()).collect();
+    for entry in std::fs::read_dir(out)? {
+        let entry = entry?;
+        let name = entry.file_name();
+        let stale = name.to_str().is_some_and(is_simulate_output)
+            && !keep.contains(&name.as_os_str())
+            && entry.file_type()?.is_file();
+        if stale {
+            std::fs::remove_file(entry.path())?;
+        }
     }
     Ok(())
 }
