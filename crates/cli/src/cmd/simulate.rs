@@ -255,7 +255,7 @@ fn is_simulate_output(name: &str) -> bool {
         return false;
     };
     let stem = match stem.rsplit_once("_model") {
-        Some((s, n)) if matches!(n, "1" | "2" | "3") => s,
+        Some((s, "1" | "2" | "3")) => s,
         _ => stem,
     };
     match ext {
