@@ -26,7 +26,7 @@ outer_diameter = "73 mm"
 [[rods]]
 diameter = "22 mm"
 length = "{length} m"
-rod_length = "9 m"
+rod_length = "{rod_length} m"
 coupling_diameter = "46 mm"
 [pump]
 plunger_diameter = "38.1 mm"
@@ -133,7 +133,9 @@ def test_random_surveys_match_wellpathpy(rodwear_bin, tmp_path):
             for row in zip(md, inc, azi):
                 f.write(",".join(f"{x:.6f}" for x in row) + "\n")
         length = max(9.0, math.floor(md[-1] / 9.0) * 9.0 - 9.0)
-        (well / "well.toml").write_text(MINIMAL_WELL.format(length=min(length, md[-1])))
+        length = min(length, md[-1])
+        # A taper holds at least one rod: short random surveys get a short joint.
+        (well / "well.toml").write_text(MINIMAL_WELL.format(length=length, rod_length=min(9.0, length)))
         stations, traj = run_trajectory(rodwear_bin, well, tmp_path / f"o{k}", "1 m")
         # The smooth curve is checked against minimum curvature on the bundled wells only:
         # on these tortuous random surveys (up to 10 deg/30 m in any direction, 60 m gaps)
