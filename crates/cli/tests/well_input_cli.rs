@@ -79,3 +79,25 @@ fn node_spacing_too_fine_for_the_explicit_step_is_bad_input() {
         assert!(!out.exists(), "{cmd} wrote output");
     }
 }
+
+#[test]
+fn a_short_taper_without_a_joint_length_is_one_joint() {
+    // A 2 m pony-rod taper that leaves rod_length at its default (7.62 m) is accepted: the
+    // check above is for a joint length written longer than its taper.
+    let dir = tempfile::tempdir().unwrap();
+    let w = edited_well(dir.path(), |t| {
+        t.replacen(
+            "[pump]",
+            "[[rods]]\ndiameter = \"22 mm\"\nlength = \"2 m\"\ncoupling_diameter = \"46 mm\"\n\n[pump]",
+            1,
+        )
+    });
+    let out = dir.path().join("traj");
+    let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .args(["trajectory", w.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("trajectory.csv").exists());
+}

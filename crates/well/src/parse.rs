@@ -659,8 +659,9 @@ pub fn parse_well(
             }
         };
         last_length_line = length.line;
-        // A joint longer than its taper would leave the taper without couplings.
-        if rod_len.si > length.si * (1.0 + 1e-9) {
+        // A joint written longer than its taper contradicts it. (A taper shorter than the
+        // default joint, e.g. a pony rod, is one joint of the taper's length in the mesh.)
+        if r.rod_length.is_some() && rod_len.si > length.si * (1.0 + 1e-9) {
             return Err(cx.err_line(
                 rod_len.line,
                 &rod_len.field,
