@@ -532,7 +532,7 @@ fn colour(t: f64) -> (u8, u8, u8) {
 }
 
 impl Heatmap {
-    /// `values[iy * x.len() + ix]` at (x[ix], y[iy]); x and y increasing.
+    /// `values[iy * x.len() + ix]` at `(x[ix], y[iy])`; x and y increasing.
     pub fn new(
         title: &str,
         x_label: &str,

@@ -40,7 +40,7 @@ pub struct Args {
     /// otherwise retry the whole task.
     #[arg(long)]
     pub allow_failures: bool,
-    /// Output folder: batch.csv, batch.json and runs/<run id>/.
+    /// Output folder: batch.csv, batch.json and `runs/<run id>/`.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
