@@ -507,6 +507,12 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
             .collect();
         wall_plot = wall_plot.line("with recommended guides", pool_max_x(&gp, WALL_POINTS));
     }
+    // Where a groove would be deeper than the wall, mark the wall: the tubing has a hole there
+    // before the year is over (the groove depth past it is the extrapolation, not a depth).
+    let wall_mm = wear.wall_thickness * 1e3;
+    if depth_pts.iter().any(|&(d, _)| d > wall_mm) {
+        wall_plot = wall_plot.vline(wall_mm, "wall");
+    }
     figure(&mut o, &wall_plot.to_svg(), &format!("Deepest groove within each {:.1} m of tubing (exact crescent of the body that cut it), clearance kept fixed.", wear.grid.bin_length * (wear.bins.len().div_ceil(WALL_POINTS)) as f64));
     // Wear around the hole.
     let g = wear.grid;

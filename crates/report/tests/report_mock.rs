@@ -197,3 +197,26 @@ fn wall_loss_after_y_years_is_the_crescent_of_y_times_the_yearly_area() {
         three.burst_pressure_after_year_mpa.unwrap() <= one.burst_pressure_after_year_mpa.unwrap()
     );
 }
+
+#[test]
+fn wall_line_marks_grooves_deeper_than_the_wall() {
+    // The wall-loss plot marks the wall thickness exactly when some groove after the year
+    // shown would be deeper than the wall (a hole), and not otherwise.
+    let wall_plot = |year: f64| -> (bool, f64) {
+        let mut input = common::mock_input(false);
+        input.options.year = year;
+        let s = rodwear_report::summarize(&input);
+        let files = rodwear_report::build(&input).unwrap();
+        let html = file(&files, "report.html").to_string();
+        let start = html.find("aria-label=\"Wall loss after").unwrap();
+        let end = start + html[start..].find("</svg>").unwrap();
+        (
+            html[start..end].contains(">wall</text>"),
+            s.wall_loss_after_year_percent.unwrap(),
+        )
+    };
+    let (marked, percent) = wall_plot(1e-3);
+    assert!(percent < 100.0 && !marked, "{percent} % marked {marked}");
+    let (marked, percent) = wall_plot(1e4);
+    assert!(percent > 100.0 && marked, "{percent} % marked {marked}");
+}
