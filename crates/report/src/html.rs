@@ -427,7 +427,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     figure(&mut o, &axial_plot.to_svg(), "Minimum, mean and maximum effective axial force over the cycle (tension positive) against rod position (MD at the bottom of the stroke).");
     match (compressed.first(), compressed.last()) {
         (Some(a), Some(b)) => {
-            let _ = writeln!(o, "<p>The string is in effective compression during part of the stroke from rod position {a:.1} m to {b:.1} m (the bottom section, downstroke): buckling and vibration there drive impacts.</p>");
+            let _ = writeln!(o, "<p>The string is in effective compression during part of the stroke from rod position {a:.1} m to {b:.1} m (the bottom section, downstroke): above the buckling load, vibration there can drive impacts (see the contact-force map below).</p>");
         }
         _ => o.push_str("<p>No effective compression anywhere on the string during the cycle.</p>"),
     }
