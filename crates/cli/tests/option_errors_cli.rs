@@ -78,6 +78,10 @@ fn negative_values_reach_rodwears_checks() {
     );
     assert_input_error(&["trajectory", w, "--spacing", "-1 m"], "--spacing");
     assert_input_error(&["longitudinal", w, "--cycles", "-1"], "--cycles");
+    let m = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../batches/throughput.toml");
+    let m = m.to_str().unwrap();
+    assert_input_error(&["batch", m, "--shard", "-1/3"], "--shard -1/3");
+    assert_input_error(&["batch", m, "--jobs", "-1"], "--jobs");
 }
 
 #[test]

@@ -27,11 +27,11 @@ pub struct Args {
     #[arg(required = true)]
     pub manifest: Option<PathBuf>,
     /// Runs at once (worker threads). Default: the number of CPUs.
-    #[arg(long, short = 'j')]
+    #[arg(long, short = 'j', allow_negative_numbers = true)]
     pub jobs: Option<usize>,
     /// Run only part K of N of the manifest (runs K, K+N, K+2N, ...; K from 1), for job
     /// arrays: `--shard $SLURM_ARRAY_TASK_ID/N`.
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Recompute runs whose inputs are unchanged and outputs complete (default: reuse them).
     #[arg(long)]
