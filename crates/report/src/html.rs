@@ -371,24 +371,23 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     // Cards.
     section(&mut o, "cards", "Dynamometer cards");
     let c = &input.run.cards;
-    let surf: Vec<(f64, f64)> = c
-        .polished_rod_position
-        .iter()
-        .zip(&c.polished_rod_load)
-        .map(|(x, y)| (*x, y / 1e3))
-        .collect();
-    let pump: Vec<(f64, f64)> = c
-        .pump_position
-        .iter()
-        .zip(&c.pump_load)
-        .map(|(x, y)| (*x, y / 1e3))
-        .collect();
+    // Cards as the industry reads them: position above the bottom of the stroke, so the
+    // upstroke runs left to right along the top of the card.
+    let card = |pos: &[f64], load: &[f64]| -> Vec<(f64, f64)> {
+        let bottom = pos.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        pos.iter()
+            .zip(load)
+            .map(|(x, y)| (bottom - *x, y / 1e3))
+            .collect()
+    };
+    let surf = card(&c.polished_rod_position, &c.polished_rod_load);
+    let pump = card(&c.pump_position, &c.pump_load);
     o.push_str("<div class=\"grid\">");
     figure(
         &mut o,
         &LinePlot::new(
             "Surface card",
-            "Polished-rod position (m)",
+            "Polished-rod position above the bottom of the stroke (m)",
             "Polished-rod load (kN)",
         )
         .line("surface", thin(&surf, MAX_POINTS))
@@ -398,10 +397,14 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     );
     figure(
         &mut o,
-        &LinePlot::new("Pump card", "Pump position (m)", "Pump load (kN)")
-            .line("pump", thin(&pump, MAX_POINTS))
-            .size(520.0, 380.0)
-            .to_svg(),
+        &LinePlot::new(
+            "Pump card",
+            "Plunger position above the bottom of its stroke (m)",
+            "Pump load (kN)",
+        )
+        .line("pump", thin(&pump, MAX_POINTS))
+        .size(520.0, 380.0)
+        .to_svg(),
         "Load on the bottom of the string against plunger position.",
     );
     o.push_str("</div></section>\n");

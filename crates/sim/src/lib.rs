@@ -66,7 +66,7 @@ pub use driver::{
 pub use error::SimError;
 pub use result::{
     ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, PeriodicState, RunResult,
-    SideLoad,
+    SideLoad, Stroke,
 };
 
 pub use rodwear_transverse::stats::{

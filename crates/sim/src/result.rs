@@ -83,6 +83,60 @@ pub struct LongitudinalCycle {
     pub max_effective_force_n: Vec<f64>,
 }
 
+/// Half of the recorded cycle. The cycle starts at the top of the stroke (eq. 22), so the
+/// downstroke is its first half.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    Down,
+    Up,
+}
+
+impl RunResult {
+    /// How strongly the string vibrates: the time standard deviation of each node's distance
+    /// from the borehole axis over one half of the recorded cycle, averaged over the nodes
+    /// with rod coordinate in `(from_x, to_x]`, m. Read from the contact map, so its time
+    /// resolution is `map_samples_per_cycle`. None when no node or sample falls in the range.
+    pub fn vibration(&self, from_x: f64, to_x: f64, stroke: Stroke) -> Option<f64> {
+        let map = &self.contact_map;
+        let nx = map.x_m.len();
+        let half = 0.5 * self.period_s;
+        let samples: Vec<usize> = (0..map.times_s.len())
+            .filter(|&k| (map.times_s[k] < half) == (stroke == Stroke::Down))
+            .collect();
+        let nodes: Vec<usize> = (0..nx)
+            .filter(|&i| map.x_m[i] > from_x && map.x_m[i] <= to_x)
+            .collect();
+        if samples.is_empty() || nodes.is_empty() {
+            return None;
+        }
+        let count = samples.len() as f64;
+        let mut total = 0.0;
+        for &i in &nodes {
+            let d = |k: usize| f64::from(map.distance_m[k * nx + i]);
+            let mean = samples.iter().map(|&k| d(k)).sum::<f64>() / count;
+            let var = samples.iter().map(|&k| (d(k) - mean).powi(2)).sum::<f64>() / count;
+            total += var.sqrt();
+        }
+        Some(total / nodes.len() as f64)
+    }
+
+    /// The compressed bottom section: rod coordinates (top, bottom), m, of the part of the
+    /// string above the pump whose effective force goes negative at some time of the cycle,
+    /// taken as one stretch up from the pump. None when the bottom is never in compression.
+    pub fn compressed_bottom_section(&self) -> Option<(f64, f64)> {
+        let lon = &self.longitudinal;
+        let n = lon.x_m.len().min(lon.min_effective_force_n.len());
+        if n == 0 || lon.min_effective_force_n[n - 1] >= 0.0 {
+            return None;
+        }
+        let mut top = n - 1;
+        while top > 0 && lon.min_effective_force_n[top - 1] < 0.0 {
+            top -= 1;
+        }
+        Some((lon.x_m[top], lon.x_m[n - 1]))
+    }
+}
+
 /// Outcome of the periodic criterion of a run ([`crate::PeriodicCriterion`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PeriodicState {

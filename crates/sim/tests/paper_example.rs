@@ -1,13 +1,14 @@
-//! The seed's findings on its example well (physics.md section 4), on our reconstruction.
-//! The vibration of the compressed bottom section is not asserted: our reconstruction's
-//! compression is below the Euler load of one rod span (see reports/paper-comparison.md).
+//! The seed's findings on its example well (physics.md section 4), on our reconstruction:
+//! the largest contact force in the first deviation section, couplings carrying far more than
+//! rod bodies, model 3's maximum well below model 1's with close means, and the strongest
+//! vibration in the compressed bottom section on the downstroke.
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
 use std::path::PathBuf;
 
 use rodwear_longitudinal::{run_to_periodic, CycleOptions};
-use rodwear_sim::{geometry_table, run_with, ContactBody, SimOptions, TransverseModel};
+use rodwear_sim::{geometry_table, run_with, ContactBody, SimOptions, Stroke, TransverseModel};
 use rodwear_well::{load_well, Trajectory};
 
 #[test]
@@ -76,4 +77,24 @@ fn paper_example_shows_the_seeds_findings() {
     );
     assert!(ratio < 0.6);
     assert!(mean_diff < 0.15);
+
+    // Strongest vibration in the compressed bottom section, on the downstroke (the seed's
+    // 9 s): more than the same section on the upstroke, and more than the rest of the string
+    // on either stroke. The reconstruction's plunger friction puts the bottom into
+    // compression beyond one span's Euler load (wells/paper-example/README.md).
+    let (top, bottom) = r1
+        .compressed_bottom_section()
+        .expect("the bottom of the paper well goes into compression");
+    let v = |a: f64, b: f64, s: Stroke| r1.vibration(a, b, s).unwrap();
+    let (cd, cu) = (v(top, bottom, Stroke::Down), v(top, bottom, Stroke::Up));
+    let (rd, ru) = (v(0.0, top, Stroke::Down), v(0.0, top, Stroke::Up));
+    println!(
+        "vibration (rms distance from the axis): compressed section {top:.0}-{bottom:.0} m \
+         {:.3} mm down / {:.3} mm up; rest {:.3} mm down / {:.3} mm up",
+        1e3 * cd,
+        1e3 * cu,
+        1e3 * rd,
+        1e3 * ru
+    );
+    assert!(cd > cu && cd > rd && cd > ru);
 }

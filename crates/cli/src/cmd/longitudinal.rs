@@ -135,8 +135,12 @@ fn summary_json(well: &Well, c: &PeriodicCycle) -> Result<String, CliError> {
 }
 
 fn plots(well: &Well, c: &PeriodicCycle) -> (String, String, String) {
+    // Cards as the industry reads them: position above the bottom of the stroke (the
+    // upstroke runs left to right along the top of the card); cards.csv keeps the model's
+    // position, down from the top of the stroke.
     let kn = |v: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
-        let mut pts: Vec<(f64, f64)> = v.into_iter().map(|(x, y)| (x, y / 1e3)).collect();
+        let bottom = v.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+        let mut pts: Vec<(f64, f64)> = v.into_iter().map(|(x, y)| (bottom - x, y / 1e3)).collect();
         if let Some(first) = pts.first().copied() {
             pts.push(first);
         }
@@ -144,14 +148,14 @@ fn plots(well: &Well, c: &PeriodicCycle) -> (String, String, String) {
     };
     let surface = LinePlot::new(
         &format!("Surface dynamometer card: {}", well.name),
-        "Polished-rod position (m, down from the top of the stroke)",
+        "Polished-rod position above the bottom of the stroke (m)",
         "Polished-rod load (kN)",
     )
     .line("periodic cycle", kn(c.surface_card()))
     .to_svg();
     let pump = LinePlot::new(
         &format!("Pump card: {}", well.name),
-        "Plunger position (m, down from the top of its stroke)",
+        "Plunger position above the bottom of its stroke (m)",
         "Pump load (kN, effective)",
     )
     .line("periodic cycle", kn(c.pump_card()))

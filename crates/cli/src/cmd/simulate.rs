@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use rodwear_plot::{Heatmap, LinePlot};
 use rodwear_sim::{
     compare, ContactBody, ContactForceRule, ModelComparison, RunResult, SimError, SimOptions,
-    TransverseModel,
+    Stroke, TransverseModel,
 };
 use rodwear_well::load_well;
 
@@ -876,37 +876,18 @@ fn findings(results: &[RunResult]) -> String {
         let rm = rm / rn.max(1) as f64;
         let _ = writeln!(s, "- Couplings against rod bodies (model 1, cycle mean per node): couplings {cm:.2} N/m, rod-body nodes {rm:.3} N/m, ratio {:.0}. The seed: couplings carry far more (Table 3).", cm / rm.max(1e-12));
         // Vibration: the time standard deviation of each node's distance from the axis over
-        // each half of the cycle, averaged over the bottom 15 % and over the rest.
-        let period = r1.period_s;
-        let map = &r1.contact_map;
-        let nx = map.x_m.len();
-        let nt = map.times_s.len();
-        let x_end = map.x_m.last().copied().unwrap_or(0.0);
-        let vib = |lo: f64, hi: f64, first_half: bool| -> f64 {
-            let ks: Vec<usize> = (0..nt)
-                .filter(|&k| (map.times_s[k] < 0.5 * period) == first_half)
-                .collect();
-            let nodes: Vec<usize> = (0..nx)
-                .filter(|&i| map.x_m[i] > lo && map.x_m[i] <= hi)
-                .collect();
-            let mut acc = 0.0;
-            for &i in &nodes {
-                let v: Vec<f64> = ks
-                    .iter()
-                    .map(|&k| map.distance_m[k * nx + i] as f64)
-                    .collect();
-                let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
-                acc += (v.iter().map(|d| (d - m) * (d - m)).sum::<f64>() / v.len().max(1) as f64)
-                    .sqrt();
+        // each half of the cycle, averaged over the compressed bottom section and the rest.
+        match r1.compressed_bottom_section() {
+            Some((top, bottom)) => {
+                let v = |a: f64, b: f64, st: Stroke| 1e3 * r1.vibration(a, b, st).unwrap_or(0.0);
+                let (bd, bu) = (v(top, bottom, Stroke::Down), v(top, bottom, Stroke::Up));
+                let (rd, ru) = (v(0.0, top, Stroke::Down), v(0.0, top, Stroke::Up));
+                let _ = writeln!(s, "- Vibration (model 1; time standard deviation of each node's distance from the axis, averaged over nodes): compressed bottom section ({top:.0}-{bottom:.0} m) {bd:.3} mm on the downstroke vs {bu:.3} mm on the upstroke; rest of the string {rd:.3} mm vs {ru:.3} mm. The seed: strongest vibration in the compressed bottom section during the downstroke (its 9 s).");
             }
-            1e3 * acc / nodes.len().max(1) as f64
-        };
-        let (bd, bu) = (
-            vib(0.85 * x_end, x_end, true),
-            vib(0.85 * x_end, x_end, false),
-        );
-        let (rd, ru) = (vib(0.0, 0.85 * x_end, true), vib(0.0, 0.85 * x_end, false));
-        let _ = writeln!(s, "- Vibration (model 1; time standard deviation of each node's distance from the axis, averaged over nodes): bottom 15 % of the string {bd:.3} mm on the downstroke (bottom in compression, effective force down to the pump's friction) vs {bu:.3} mm on the upstroke; rest of the string {rd:.3} mm vs {ru:.3} mm. The seed: strongest vibration in the compressed bottom section during the downstroke (its 9 s).");
+            None => {
+                let _ = writeln!(s, "- Vibration: the bottom of the string is never in effective compression in this run, so there is no compressed section to compare. The seed: strongest vibration in the compressed bottom section during the downstroke (its 9 s).");
+            }
+        }
     }
     if let Some(r1) = get(1) {
         let l = &r1.longitudinal;
