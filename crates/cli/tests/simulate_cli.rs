@@ -107,6 +107,8 @@ fn bad_input_exits_2_and_writes_nothing() {
         vec![w.to_str().unwrap(), "--model", "7"],
         vec![w.to_str().unwrap(), "--cycles", "0"],
         vec![w.to_str().unwrap(), "--snapshot", "99"],
+        vec![w.to_str().unwrap(), "--until-periodic", "0"],
+        vec![w.to_str().unwrap(), "--until-periodic", "-0.1"],
         vec!["/nonexistent/well"],
     ] {
         let o = simulate(&args, &out);
@@ -162,4 +164,43 @@ fn a_rerun_into_the_same_folder_leaves_only_its_own_outputs() {
     expected.sort();
     assert_eq!(names, expected);
     assert!(wrote.contains(&"nodes.csv".to_string()));
+}
+
+#[test]
+fn until_periodic_runs_until_the_cycle_repeats_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../batch/tests/wells/short-build");
+    let out = dir.path().join("p");
+    let o = simulate(
+        &[
+            w.to_str().unwrap(),
+            "--model",
+            "1",
+            "--until-periodic",
+            "0.02",
+        ],
+        &out,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let text = summary.to_string();
+    // The run says it was asked to repeat, that it did, and how close the last two cycles were.
+    let find = |key: &str| -> serde_json::Value {
+        fn walk(v: &serde_json::Value, key: &str) -> Option<serde_json::Value> {
+            match v {
+                serde_json::Value::Object(m) => m
+                    .get(key)
+                    .cloned()
+                    .or_else(|| m.values().find_map(|x| walk(x, key))),
+                serde_json::Value::Array(a) => a.iter().find_map(|x| walk(x, key)),
+                _ => None,
+            }
+        }
+        walk(&summary, key).unwrap_or_else(|| panic!("{key} not in {text}"))
+    };
+    assert_eq!(find("until_periodic"), serde_json::Value::Bool(true));
+    assert_eq!(find("periodic_reached"), serde_json::Value::Bool(true));
+    assert!(find("periodic_last_change").as_f64().unwrap() < 0.02);
+    assert!(find("cycles").as_u64().unwrap() >= 3);
 }

@@ -25,8 +25,8 @@ use std::path::{Path, PathBuf};
 
 use rodwear_plot::{Heatmap, LinePlot};
 use rodwear_sim::{
-    compare, ContactBody, ContactForceRule, ModelComparison, RunResult, SimError, SimOptions,
-    Stroke, TransverseModel,
+    compare, ContactBody, ContactForceRule, ModelComparison, PeriodicCriterion, RunResult,
+    SimError, SimOptions, Stroke, TransverseModel,
 };
 use rodwear_well::load_well;
 
@@ -43,6 +43,10 @@ pub struct Args {
     /// Transverse cycles simulated from rest; statistics come from the last.
     #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
     pub cycles: u32,
+    /// Instead of a fixed --cycles, run until the cycle repeats: per-node mean contact force
+    /// within this relative change between consecutive cycles (e.g. 0.01), at most 10 cycles.
+    #[arg(long, value_name = "TOLERANCE", allow_negative_numbers = true)]
+    pub until_periodic: Option<f64>,
     /// Snapshot time within the recorded cycle, s from the top of the stroke (repeatable).
     #[arg(long = "snapshot", allow_negative_numbers = true)]
     pub snapshots: Vec<f64>,
@@ -93,6 +97,13 @@ pub(crate) fn failed(e: SimError) -> CliError {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if let Some(tol) = args.until_periodic {
+        if !(tol > 0.0 && tol.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "--until-periodic {tol}: the tolerance must be a positive relative change, e.g. 0.01"
+            )));
+        }
+    }
     if args.cycles == 0 {
         return Err(CliError::Usage("--cycles must be at least 1".into()));
     }
@@ -179,6 +190,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         contact_rule,
         time_step: args.time_step,
         cycles: args.cycles,
+        until_periodic: args.until_periodic.map(|tolerance| PeriodicCriterion {
+            tolerance,
+            ..PeriodicCriterion::default()
+        }),
         snapshot_times: args.snapshots.clone(),
         monitor_depths: args.monitors.clone(),
         ..SimOptions::default()
@@ -443,6 +458,9 @@ fn model_json(r: &RunResult) -> serde_json::Value {
         "time_step_s": r.time_step_s,
         "period_s": r.period_s,
         "cycles": r.cycles,
+        "until_periodic": r.periodic.required,
+        "periodic_reached": r.periodic.reached,
+        "periodic_last_change": r.periodic.last_change,
         "nodes": r.nodes.len(),
         "couplings": r.coupling_side_loads.len(),
         "rods": r.rod_side_loads.len(),
