@@ -269,15 +269,7 @@ impl Simulation {
             }
             self.solver.step(&self.axial)?;
             if let Some(w) = self.wear.as_mut() {
-                let f = self.solver.frame();
-                w.observe(&ContactFrame {
-                    time: f.time,
-                    dt: f.dt,
-                    md: f.md,
-                    force_per_length: f.force_per_length,
-                    angle_from_high_side: f.angle_from_high_side,
-                    axial_velocity: f.axial_velocity,
-                });
+                w.observe(&contact_frame(&self.solver.frame()));
             }
         }
         self.time = t0 + dt;
@@ -394,6 +386,18 @@ fn transverse_setup(well: &Well, opts: &SimOptions) -> Result<(Mesh, TransverseP
     params.model = opts.model.unwrap_or(well.transverse.model);
     params.contact_rule = opts.contact_rule.unwrap_or(well.transverse.contact_rule);
     Ok((mesh, params))
+}
+
+/// What the wear model reads of a transverse step.
+fn contact_frame<'a>(f: &StepFrame<'a>) -> ContactFrame<'a> {
+    ContactFrame {
+        time: f.time,
+        dt: f.dt,
+        md: f.md,
+        force_per_length: f.force_per_length,
+        angle_from_high_side: f.angle_from_high_side,
+        axial_velocity: f.axial_velocity,
+    }
 }
 
 /// The full batch / CLI run of one model: longitudinal to its periodic state, then
@@ -645,14 +649,7 @@ pub fn run_with(
             mon_rec.observe(f);
             if f.time > t_rec + 1e-9 {
                 if let Some(w) = wear.as_mut() {
-                    w.observe(&ContactFrame {
-                        time: f.time,
-                        dt: f.dt,
-                        md: f.md,
-                        force_per_length: f.force_per_length,
-                        angle_from_high_side: f.angle_from_high_side,
-                        axial_velocity: f.axial_velocity,
-                    });
+                    w.observe(&contact_frame(f));
                 }
                 rod_any.fill(false);
                 for (i, p) in nodes.iter().enumerate() {
