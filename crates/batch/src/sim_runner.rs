@@ -17,7 +17,7 @@
 
 use std::collections::BTreeSet;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rodwear_sim::{RunResult, SimOptions};
 use rodwear_well::{ContactBody, InputError, Well};
@@ -56,35 +56,14 @@ impl SimRunner {
     }
 }
 
-fn well_toml(path: &Path) -> PathBuf {
-    if path.is_dir() {
-        path.join("well.toml")
-    } else {
-        path.to_path_buf()
-    }
-}
-
 /// Parse well.toml text as the well parser does, collecting every file it reads.
 fn parse(
     text: &str,
     toml_path: &Path,
     files: &mut Vec<(String, String)>,
 ) -> Result<Well, InputError> {
-    let dir = toml_path
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default();
-    let default_name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "well".to_string());
-    rodwear_well::parse_well(text, toml_path, &default_name, |rel| {
-        let p = dir.join(rel);
-        let t = fs::read_to_string(&p);
-        if let Ok(t) = &t {
-            files.push((rel.to_string(), t.clone()));
-        }
-        (p, t)
+    rodwear_well::parse_well_at(text, toml_path, |rel, t| {
+        files.push((rel.to_string(), t.to_string()))
     })
 }
 
@@ -134,7 +113,7 @@ impl Runner for SimRunner {
                 ),
             )));
         }
-        let toml_path = well_toml(&spec.well);
+        let toml_path = rodwear_well::well_toml_path(&spec.well);
         let original = match fs::read_to_string(&toml_path) {
             Ok(t) => t,
             // The well parser's own message (file not found, a well is a folder ...).

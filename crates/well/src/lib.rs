@@ -36,4 +36,4 @@ pub use survey::{Station, Survey};
 pub use trajectory::{Trajectory, TrajectoryPoint};
 
 pub mod parse;
-pub use parse::{load_well, parse_survey, parse_well};
+pub use parse::{load_well, parse_survey, parse_well, parse_well_at, well_toml_path};

@@ -474,11 +474,7 @@ fn fmt_si(v: f64, dim: Dimension) -> String {
 /// measured polished-rod position file if the unit is `measured`; checks physical sanity
 /// and that the rod string fits in the survey; builds the trajectory once to check it.
 pub fn load_well(path: &Path) -> Result<Well, InputError> {
-    let toml_path: PathBuf = if path.is_dir() {
-        path.join("well.toml")
-    } else {
-        path.to_path_buf()
-    };
+    let toml_path = well_toml_path(path);
     let text = std::fs::read_to_string(&toml_path).map_err(|e| {
         let what = if e.kind() == std::io::ErrorKind::NotFound {
             "file not found (a well is a folder with well.toml and survey.csv)".to_string()
@@ -487,6 +483,26 @@ pub fn load_well(path: &Path) -> Result<Well, InputError> {
         };
         InputError::new(&toml_path, what)
     })?;
+    parse_well_at(&text, &toml_path, |_, _| {})
+}
+
+/// The well.toml of a WELL argument: the folder's well.toml, or the path itself.
+pub fn well_toml_path(path: &Path) -> PathBuf {
+    if path.is_dir() {
+        path.join("well.toml")
+    } else {
+        path.to_path_buf()
+    }
+}
+
+/// Parse well.toml text as if read from `toml_path`: the files it names are read relative to
+/// that folder, each one read is passed to `on_read(name as written, contents)`, and the
+/// well's default name is the folder's.
+pub fn parse_well_at(
+    text: &str,
+    toml_path: &Path,
+    mut on_read: impl FnMut(&str, &str),
+) -> Result<Well, InputError> {
     let dir = toml_path
         .parent()
         .map(Path::to_path_buf)
@@ -495,9 +511,12 @@ pub fn load_well(path: &Path) -> Result<Well, InputError> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "well".to_string());
-    parse_well(&text, &toml_path, &default_name, |rel| {
+    parse_well(text, toml_path, &default_name, |rel| {
         let p = dir.join(rel);
         let t = std::fs::read_to_string(&p);
+        if let Ok(t) = &t {
+            on_read(rel, t);
+        }
         (p, t)
     })
 }
