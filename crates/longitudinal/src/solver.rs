@@ -149,6 +149,21 @@ struct Forces {
     normal: Vec<f64>,
 }
 
+impl Forces {
+    /// The solver pressure's force on the top face of the string, `p_dev A` of the first
+    /// segment, N (pushing down). `net[0]` holds it because the effective force of the first
+    /// segment includes it, but the polished rod (above the stuffing box, in air) carries the
+    /// TRUE force: a constant-section rod takes no axial force from the pressure on its
+    /// sides or from the seal, so the wellhead pressure acts on the string only through its
+    /// bottom face and lifts the polished rod by `p A` there. Subtracted from the clamp force.
+    fn top_face_pressure_force(&self) -> f64 {
+        match (self.seg_eff.first(), self.seg_true.first()) {
+            (Some(e), Some(t)) => e - t,
+            _ => 0.0,
+        }
+    }
+}
+
 /// The core kernel: state and stepping of the discretised string. Knows nothing about
 /// well.toml; tests build it from a [`RodGrid`] and a [`GeometryTable`].
 #[derive(Debug, Clone)]
@@ -392,11 +407,15 @@ impl AxialSolver {
         let w0 = 0.5 * (v0p + v0m);
         let a0 = (v0p - v0m) / h;
         let fr0 = mu * self.forces.normal[0] * friction_sign(w0, eps);
-        let prl = self.forces.net[0] - m0 * a0 - c * m0 * w0 - fr0;
+        // The clamp pulls on the true force: the solver's pressure on the top face (p_wh
+        // above the wellhead) is a device of the effective-force form, not a load the
+        // polished rod carries (see `Forces::top_face_pressure_force`).
+        let top_face = self.forces.top_face_pressure_force();
+        let prl = self.forces.net[0] - top_face - m0 * a0 - c * m0 * w0 - fr0;
         e.polished_rod_work -= prl * w0 * h;
         e.damping_loss += c * m0 * w0 * w0 * h;
         e.rod_friction_loss += fr0 * w0 * h;
-        e.gravity_pressure_work += self.forces.gravity_pressure[0] * w0 * h;
+        e.gravity_pressure_work += (self.forces.gravity_pressure[0] - top_face) * w0 * h;
 
         std::mem::swap(&mut self.u_prev, &mut self.u);
         self.u.copy_from_slice(&self.u_prev);
@@ -560,6 +579,7 @@ impl AxialSolver {
         let f = &forces;
         let m0 = self.grid.node_mass[0];
         let prl = f.net[0]
+            - f.top_face_pressure_force()
             - m0 * self.a0_last
             - pr.damping_rate * m0 * v[0]
             - pr.friction_coefficient * f.normal[0] * friction_sign(v[0], pr.friction_velocity);
