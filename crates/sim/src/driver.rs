@@ -807,6 +807,9 @@ fn wear_accumulator(well: &Well, mesh: &Mesh) -> Result<WearAccumulator, SimErro
                 // The contract: force_per_length x length = node force. Our force per length
                 // is per tributary length.
                 length: p.tributary_length,
+                // The body's own length (coupling / guide length): the coupling's radial
+                // wear is spread over its own lateral surface.
+                body_length: p.body_length,
                 radius: p.radius,
                 tubing_wear_factor: rodwear_wear::tubing_wear_factor(p.body, &well.wear, guide),
             }

@@ -18,6 +18,7 @@ fn bench(c: &mut Criterion) {
                 ContactBody::Rod
             },
             length: 0.5,
+            body_length: if i % 18 == 0 { 0.1 } else { 0.5 },
             radius: if i % 18 == 0 { 0.023 } else { 0.011 },
             tubing_wear_factor: 2.9e-14,
         })

@@ -56,6 +56,11 @@ pub struct ContactNode {
     /// node, the length of the coupling or guide. Whatever the choice, the contract is that
     /// `ContactFrame::force_per_length[i] * length` is the node's contact force, N.
     pub length: f64,
+    /// Length of the body itself along the rod, m: the coupling's (or guide's) own length,
+    /// the tributary length for a rod-body node. The coupling's own wear is spread over its
+    /// lateral surface `pi D body_length` (not over `length`, which for a coupling node is
+    /// the tributary length of the mesh, e.g. 0.5 m against a 0.1 m coupling).
+    pub body_length: f64,
     /// Radius of the body touching the tubing, m.
     pub radius: f64,
     /// Wear factor of the tubing against this body, 1/Pa.
@@ -272,6 +277,8 @@ impl WearAccumulator {
             }
             if !(n.length >= 0.0
                 && n.length.is_finite()
+                && n.body_length >= 0.0
+                && n.body_length.is_finite()
                 && n.tubing_wear_factor >= 0.0
                 && n.tubing_wear_factor.is_finite())
             {
@@ -567,7 +574,7 @@ impl WearAccumulator {
     ///
     /// Coupling wear (of the coupling itself): volume per year = coupling_wear_factor x the
     /// coupling's frictional energy per year, reported also as a uniform radial loss
-    /// `V / (pi D L)` (couplings turn as the rods rotate, so their OD wears all round).
+    /// `V / (pi D L)`, L the coupling's own length ([`ContactNode::body_length`]) (couplings turn as the rods rotate, so their OD wears all round).
     pub fn finish(&self, simulated_time: f64) -> WearResult {
         let grid = self.grid;
         let time = if simulated_time > 0.0 && simulated_time.is_finite() {
@@ -597,7 +604,7 @@ impl WearAccumulator {
                 } else {
                     0.0
                 };
-                let lateral_area = PI * 2.0 * n.radius * n.length;
+                let lateral_area = PI * 2.0 * n.radius * n.body_length;
                 NodeWear {
                     x: n.x,
                     mean_md: if self.observed_time > 0.0 {

@@ -37,6 +37,7 @@ fn coupling(x: f64, wf: f64) -> ContactNode {
         x,
         body: ContactBody::Coupling,
         length: 0.1,
+        body_length: 0.1,
         radius: 0.023,
         tubing_wear_factor: wf,
     }
@@ -246,6 +247,7 @@ fn energy_is_conserved_between_nodes_and_tubing() {
             x: 9.0,
             body: ContactBody::Rod,
             length: 0.5,
+            body_length: 0.5,
             radius: 0.011,
             tubing_wear_factor: s.rod_body_wear_factor,
         },
@@ -279,6 +281,35 @@ fn energy_is_conserved_between_nodes_and_tubing() {
         (c.coupling_wear_volume_per_year - s.coupling_wear_factor * c.work_per_year).abs() < 1e-20
     );
     assert!(res.nodes[1].coupling_wear_volume_per_year.abs() < 1e-300);
+}
+
+/// The coupling's own wear is spread over its own lateral surface pi D L_c, L_c the coupling
+/// length, even when the mesh gives the coupling node a longer tributary length (0.5 m nodes
+/// against a 0.1 m coupling): radial loss = coupling WF x energy / (pi D L_c).
+#[test]
+fn coupling_radial_loss_uses_the_coupling_length_not_the_tributary_length() {
+    let s = settings();
+    let node = ContactNode {
+        length: 0.5,
+        body_length: 0.1,
+        ..coupling(500.0, s.tubing_wear_factor)
+    };
+    let (acc, time) = run_stroke(vec![node], &s, 500.0, 6.0, 8.0, 300.0, |_| 0.0, 1, 1e-3);
+    let res = acc.finish(time);
+    let c = &res.nodes[0];
+    assert!(c.work_per_year > 0.0);
+    let expected = s.coupling_wear_factor * c.work_per_year / (PI * 0.046 * 0.1);
+    let rel = (c.coupling_radial_loss_per_year - expected).abs() / expected;
+    eprintln!(
+        "coupling radial loss {:.4e} m/year, expected {:.4e} (rel {rel:.1e})",
+        c.coupling_radial_loss_per_year, expected
+    );
+    assert!(
+        rel < 1e-12,
+        "{} vs {}",
+        c.coupling_radial_loss_per_year,
+        expected
+    );
 }
 
 #[test]
@@ -355,6 +386,7 @@ fn bad_inputs_are_rejected_with_the_facts() {
         x: 3.0,
         body: ContactBody::Guide,
         length: 0.1,
+        body_length: 0.1,
         radius: 0.0315,
         tubing_wear_factor: 1e-15,
     };

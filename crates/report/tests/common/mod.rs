@@ -158,6 +158,7 @@ pub fn mock_nodes(well: &Well, guides: &[GuideSpec]) -> Vec<ContactNode> {
             x,
             body,
             length: 0.5,
+            body_length: if coupling { 0.1 } else { 0.5 },
             radius,
             tubing_wear_factor: tubing_wear_factor(body, &well.wear, guide),
         });
