@@ -298,6 +298,10 @@ def test_two_cycles_match_rodwear_simulate(fmu, cli_reference, steps_per_sample)
     f = r["max_contact_force"][m]
     k = int(np.argmax(f))
     cli_max = ref["table1"]["max_force_n_per_m"]
+    print(
+        f"step {h * 1e3:.2f} ms: polished-rod load error {err:.3g} N ({err / ref['peak']:.2e} of peak); "
+        f"max contact force {f[k]:.1f} vs CLI {cli_max:.1f} N/m ({f[k] / cli_max - 1.0:+.2e})"
+    )
     assert abs(f[k] / cli_max - 1.0) <= 0.02, (f[k], cli_max)
     # at the same place and time: x in the CLI's Table 1 is the rod coordinate (MD at the
     # bottom of the stroke); the MD now is x - (S - u_s), within one rod joint
@@ -427,4 +431,5 @@ def test_fmpy_at_10ms_steps_costs_at_most_1_5_times_the_cli_for_one_cycle(fmu, u
     record = {"cli_one_cycle_s": t_cli, "fmpy_one_cycle_10ms_s": t_fmu, "ratio": t_fmu / t_cli}
     (ROOT / "target/fmu").mkdir(parents=True, exist_ok=True)
     (ROOT / "target/fmu/fmpy-overhead.json").write_text(json.dumps(record, indent=1))
+    print(f"fmpy at 10 ms steps {t_fmu:.3f} s, CLI {t_cli:.3f} s, ratio {t_fmu / t_cli:.2f}")
     assert t_fmu <= 1.5 * t_cli, record
