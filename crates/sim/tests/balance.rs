@@ -87,4 +87,24 @@ fn side_loads_balance_the_buoyant_weight_in_a_straight_inclined_hole() {
     );
     assert!(run.impacts > 100, "the case must exercise chatter");
     assert!(err.abs() < 1e-3, "{err}");
+
+    // The weight bears on the low side (erratum 2): every node that carries a load there
+    // bears, force-weighted over the cycle, at 180 deg from the high side.
+    let (mut worst, mut bearing): (f64, usize) = (0.0, 0);
+    for (s, p) in run.node_stats.iter().zip(&run.nodes) {
+        if p.x < x0 || p.x > x1 || s.mean_side_load_n < 0.01 * p.buoyant_weight * a.sin() {
+            continue;
+        }
+        let angle = s
+            .mean_contact_angle_rad
+            .expect("a node with a side load touched the wall");
+        worst = worst.max((angle.to_degrees() - 180.0).abs());
+        bearing += 1;
+    }
+    println!(
+        "largest departure of the mean bearing angle from the low side over {bearing} nodes: \
+         {worst:.2e} deg"
+    );
+    assert!(bearing > 100, "{bearing}");
+    assert!(worst < 1.0, "{worst}");
 }

@@ -8,6 +8,8 @@ use serde::Serialize;
 
 use rodwear_well::ContactBody;
 
+use std::f64::consts::TAU;
+
 use crate::mesh::Mesh;
 use crate::solver::StepFrame;
 
@@ -37,6 +39,10 @@ pub struct NodeStats {
     pub mean_distance_m: f64,
     /// Largest distance from the borehole axis, m.
     pub max_distance_m: f64,
+    /// Where the node bears on the tubing: the contact-force-weighted circular mean of its
+    /// contact angle from the high side of the hole, rad in [0, 2 pi) (pi = low side). None
+    /// when the node never touches the wall in the window.
+    pub mean_contact_angle_rad: Option<f64>,
 }
 
 /// Accumulates [`NodeStats`] over a window.
@@ -52,6 +58,9 @@ pub struct NodeStatsRecorder {
     work: Vec<f64>,
     sum_distance: Vec<f64>,
     max_distance: Vec<f64>,
+    /// Force-weighted sums of cos and sin of the contact angle.
+    angle_cos: Vec<f64>,
+    angle_sin: Vec<f64>,
     trib: Vec<f64>,
 }
 
@@ -69,6 +78,8 @@ impl NodeStatsRecorder {
             work: vec![0.0; n],
             sum_distance: vec![0.0; n],
             max_distance: vec![0.0; n],
+            angle_cos: vec![0.0; n],
+            angle_sin: vec![0.0; n],
             trib: mesh.nodes().iter().map(|p| p.tributary_length).collect(),
         }
     }
@@ -91,6 +102,11 @@ impl NodeStatsRecorder {
                 self.contact_time[i] += dt;
             }
             self.work[i] += f * self.trib[i] * frame.axial_velocity[i].abs() * dt;
+            if f > 0.0 {
+                let (sin, cos) = frame.angle_from_high_side[i].sin_cos();
+                self.angle_cos[i] += f * dt * cos;
+                self.angle_sin[i] += f * dt * sin;
+            }
             let d = frame.distance_from_axis[i];
             self.sum_distance[i] += d * dt;
             if d > self.max_distance[i] {
@@ -126,6 +142,8 @@ impl NodeStatsRecorder {
                 max_side_load_n: self.max_force[i] * p.tributary_length,
                 mean_distance_m: self.sum_distance[i] * inv,
                 max_distance_m: self.max_distance[i],
+                mean_contact_angle_rad: (self.sum_force[i] > 0.0)
+                    .then(|| self.angle_sin[i].atan2(self.angle_cos[i]).rem_euclid(TAU)),
             })
             .collect()
     }

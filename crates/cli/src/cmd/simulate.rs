@@ -364,11 +364,16 @@ fn label(v: f64) -> String {
 }
 
 fn nodes_csv(r: &RunResult) -> String {
-    let mut s = String::from("node,md_m,kind,mean_contact_force_n_per_m,max_contact_force_n_per_m,time_of_max_s,contact_fraction,contact_work_j_per_cycle,mean_side_load_n,max_side_load_n,mean_distance_from_axis_m,max_distance_from_axis_m\n");
+    let mut s = String::from("node,md_m,kind,mean_contact_force_n_per_m,max_contact_force_n_per_m,time_of_max_s,contact_fraction,contact_work_j_per_cycle,mean_side_load_n,max_side_load_n,mean_distance_from_axis_m,max_distance_from_axis_m,contact_angle_from_high_side_deg\n");
     for n in &r.node_stats {
+        // Force-weighted mean bearing side (0 = high side, 180 = low side); empty: no contact.
+        let angle = n
+            .mean_contact_angle_rad
+            .map(|a| format!("{:.1}", a.to_degrees()))
+            .unwrap_or_default();
         let _ = writeln!(
             s,
-            "{},{:.3},{},{:.6},{:.6},{:.4},{:.6},{:.6},{:.6},{:.6},{:.6e},{:.6e}",
+            "{},{:.3},{},{:.6},{:.6},{:.4},{:.6},{:.6},{:.6},{:.6},{:.6e},{:.6e},{angle}",
             n.node,
             n.x_m,
             n.body.as_str(),
