@@ -199,6 +199,19 @@ pub struct LongitudinalSettings {
     pub periodic_tolerance: f64,
 }
 
+impl Default for LongitudinalSettings {
+    /// The documented defaults of [`crate::defaults`], as a well.toml without a
+    /// `[longitudinal]` table gets them.
+    fn default() -> Self {
+        LongitudinalSettings {
+            segment_length: crate::defaults::SEGMENT_LENGTH,
+            friction_coefficient: crate::defaults::FRICTION_COEFFICIENT,
+            max_cycles: crate::defaults::MAX_CYCLES,
+            periodic_tolerance: crate::defaults::PERIODIC_TOLERANCE,
+        }
+    }
+}
+
 /// Which of the paper's transverse models.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TransverseModel {
@@ -253,6 +266,22 @@ pub struct TransverseSettings {
     /// Time step, s. None: chosen from the stability limit.
     pub time_step: Option<f64>,
     pub contact_rule: ContactForceRule,
+}
+
+impl Default for TransverseSettings {
+    /// The documented defaults of [`crate::defaults`], as a well.toml without a
+    /// `[transverse]` table gets them.
+    fn default() -> Self {
+        TransverseSettings {
+            model: crate::defaults::TRANSVERSE_MODEL,
+            node_spacing: crate::defaults::NODE_SPACING,
+            restitution: crate::defaults::RESTITUTION,
+            impact_duration: crate::defaults::IMPACT_DURATION,
+            damping: crate::defaults::TRANSVERSE_DAMPING,
+            time_step: None,
+            contact_rule: crate::defaults::CONTACT_RULE,
+        }
+    }
 }
 
 /// Wear inputs (White-Dawson / Archard).

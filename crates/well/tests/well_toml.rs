@@ -89,6 +89,12 @@ fn minimal_well_takes_documented_defaults() {
     assert!(close(w.wear.tubing_wear_factor, 2e-10 / 6894.757293168361));
     assert!(close(w.tubing.yield_strength, 55e3 * 6894.757293168361));
     assert!(w.guides.is_empty());
+    // The settings' Default impls are what the parser gives a well.toml without the tables.
+    assert_eq!(
+        w.longitudinal,
+        rodwear_well::LongitudinalSettings::default()
+    );
+    assert_eq!(w.transverse, rodwear_well::TransverseSettings::default());
     // 30.5e6 psi = 210.3 GPa.
     assert!((defaults::STEEL_ELASTIC_MODULUS - 210.29e9).abs() < 0.01e9);
 }

@@ -82,21 +82,8 @@ pub fn mock_well() -> Well {
             stroke: 6.0,
             speed: 0.1,
         },
-        longitudinal: LongitudinalSettings {
-            segment_length: 5.0,
-            friction_coefficient: 0.2,
-            max_cycles: 20,
-            periodic_tolerance: 1e-3,
-        },
-        transverse: TransverseSettings {
-            model: TransverseModel::One,
-            node_spacing: 0.5,
-            restitution: 0.3,
-            impact_duration: 1e-3,
-            damping: 0.5,
-            time_step: None,
-            contact_rule: ContactForceRule::Physical,
-        },
+        longitudinal: LongitudinalSettings::default(),
+        transverse: TransverseSettings::default(),
         wear: WearSettings {
             tubing_wear_factor: 2e-10 / PSI,
             rod_body_wear_factor: 2e-10 / PSI,
