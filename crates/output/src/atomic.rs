@@ -1,0 +1,1 @@
+//! Files and output folders written whole or not at all.

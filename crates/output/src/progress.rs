@@ -1,0 +1,1 @@
+//! Progress of long runs: a bar with an ETA on a terminal, plain lines otherwise.
