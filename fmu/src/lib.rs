@@ -6,28 +6,25 @@
 //! `rodwear-sim` crate) behind the small [`model::CoSimModel`] trait, stepped with the master's
 //! communication steps (any positive size, variable steps allowed).
 //!
-//! Variables ([`variables::VARIABLES`], the one table the C API and the modelDescription.xml
-//! writer both read):
+//! The variables are one table, [`variables::VARIABLES`], which both the C API and the
+//! modelDescription.xml writer read; `fmu/README.md` lists them with their units and
+//! describes the build, the parameters, the input hold ([`slave::InputHold`]) and the errors.
 //!
-//! | name | type | causality | unit | |
-//! |---|---|---|---|---|
-//! | `well` | String | parameter | | well folder; empty: `resources/paper-example` |
-//! | `model` | Integer | parameter | | transverse model 1, 2 or 3 |
-//! | `node_spacing` | Real | parameter | m | transverse node spacing |
-//! | `use_internal_unit` | Boolean | parameter | | the well's pumping unit drives (else the input) |
-//! | `polished_rod_position` | Real | input | m | positive down from the top of the stroke |
-//! | `polished_rod_displacement` | Real | output | m | position the model used |
-//! | `polished_rod_load`, `pump_load` | Real | output | N | tension positive |
-//! | `max_contact_force` / `max_contact_md` | Real | output | N/m, m | largest contact force now, where |
-//! | `couplings_in_contact` | Integer | output | | |
-//! | `tubing_wear_depth_max` | Real | output | m | groove depth at its deepest point |
-//! | `contact_bin_length` | Real | calculatedParameter | m | string length / 20 |
-//! | `contact_force[1..20]` | Real | output | N/m | largest contact force per MD bin, see [`variables::CONTACT_BINS`] |
+//! # Example
 //!
-//! Parameters are applied at `fmi2ExitInitializationMode` (a missing well folder is an
-//! `fmi2Error` there, with a logged message naming the path). The internal pumping unit's
-//! time starts at the experiment's start time. The input is held to first order over each
-//! step ([`slave::InputHold`]).
+//! The modelDescription.xml carries the GUID of its own text, and the 20 contact-force bins
+//! are scalar variables `contact_force[1]` to `contact_force[20]`:
+//!
+//! ```
+//! use rodwear::variables::{scalar_variables, CONTACT_BINS};
+//! let xml = rodwear::model_description_xml();
+//! assert!(xml.contains(&rodwear::guid()));
+//! assert!(xml.contains(rodwear::MODEL_IDENTIFIER));
+//! let names: Vec<String> = scalar_variables().into_iter().map(|v| v.name).collect();
+//! assert_eq!(CONTACT_BINS, 20);
+//! assert!(names.iter().any(|n| n == "contact_force[20]"));
+//! assert!(names.iter().any(|n| n == "polished_rod_load"));
+//! ```
 
 pub mod api;
 pub mod description;

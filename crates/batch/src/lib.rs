@@ -13,6 +13,37 @@
 //!
 //! A failed run (bad well, divergence, even a panic) is recorded with its error and the batch
 //! goes on; only problems of the manifest itself stop the batch before it starts.
+//!
+//! The manifest format and the files a batch writes are in `batches/README.md` and
+//! `docs/formats.md`.
+//!
+//! # Example
+//!
+//! A sweep expands to the cartesian product of its lists, the last key varying fastest, and
+//! batch.csv gets one input column per key whose value differs between runs:
+//!
+//! ```
+//! use rodwear_batch::Manifest;
+//! use std::path::Path;
+//! let text = r#"
+//! cycles = 1
+//! [[run]]
+//! well = "wells/paper-example"
+//! [run.sweep]
+//! unit.stroke = ["4 m", "5 m", "6 m"]
+//! unit.speed = ["5 spm", "6 spm"]
+//! "#;
+//! let m = Manifest::parse_toml(text, Path::new("designs.toml"), Path::new("."))?;
+//! assert_eq!(m.runs.len(), 6);
+//! assert_eq!(m.varying, ["unit.stroke", "unit.speed"]);
+//! let second: Vec<String> = m.runs[1]
+//!     .effective_overrides()
+//!     .iter()
+//!     .map(|(k, v)| format!("{k} = {v}"))
+//!     .collect();
+//! assert_eq!(second, ["unit.stroke = \"4 m\"", "unit.speed = \"6 spm\""]);
+//! # Ok::<(), rodwear_well::InputError>(())
+//! ```
 
 pub mod exec;
 pub mod hash;

@@ -11,23 +11,36 @@
 //! * [`cycle`]: [`run_to_periodic`] and the recorded [`PeriodicCycle`] (cards, envelopes,
 //!   energy balance).
 //!
-//! # Modelling choices (each documented where it is implemented)
+//! The equations, with their derivation and the validation cases, are in `docs/physics.md`
+//! (section 3).
 //!
-//! * Damping: force `c m u_t` per metre with `c = pi D / tau`, D = well.toml `fluid.damping`,
-//!   tau = sum L_j / a_j the one-way wave travel time; for a uniform rod `c = pi D a / L`, so
-//!   D is the damping ratio of the fixed-free fundamental mode (tested).
-//! * Coulomb friction `mu N` with the soft-string side load
-//!   `N = |F_e kappa + w_b (e_z - cos(a) t)|` per metre, opposing the rod velocity, regularised
-//!   as `v / (|v| + v_eps)` (v_eps = 5 mm/s) and solved implicitly per node in closed form.
-//! * Couplings smeared over their rod (mass and displaced volume); sinker bars and tapers as
-//!   separate grid sections with their own E A and m.
-//! * Pump: barrel pressure as a state between intake and discharge pressure (valves open by
-//!   themselves), liquid compressibility 1.5 GPa over the stroke, fluid pound by a gas length
-//!   of `(1 - f)` of the intake stroke, plunger friction like rod friction.
-//! * Periodic state: max relative change of the polished-rod load between consecutive cycles
-//!   on the record grid below `periodic_tolerance` (or a fixed number of cycles).
-//! * Model 3's time-independent axial force: the cycle-mean effective force,
-//!   [`PeriodicCycle::mean_effective_force`].
+//! # Example
+//!
+//! A harmonic unit, 6 m stroke at 6 strokes/min: the polished rod starts at the top of the
+//! stroke (position 0, positive down), reaches the bottom, 6 m, at half the 10 s period, and
+//! moves fastest, `pi S N`, at a quarter period.
+//!
+//! ```
+//! use rodwear_longitudinal::polished_rod_motion;
+//! use rodwear_well::{PumpingUnit, UnitKind};
+//! let unit = PumpingUnit { kind: UnitKind::Harmonic, stroke: 6.0, speed: 6.0 / 60.0 };
+//! let (top, v_top) = polished_rod_motion(&unit, 0.0)?;
+//! let (bottom, v_bottom) = polished_rod_motion(&unit, 5.0)?;
+//! let (_, v_max) = polished_rod_motion(&unit, 2.5)?;
+//! assert!(top.abs() < 1e-12 && v_top.abs() < 1e-12);
+//! assert!((bottom - 6.0).abs() < 1e-12 && v_bottom.abs() < 1e-12);
+//! assert!((v_max - std::f64::consts::PI * 6.0 * 0.1).abs() < 1e-12);
+//! # Ok::<(), rodwear_longitudinal::LongitudinalError>(())
+//! ```
+//!
+//! # Modelling choices
+//!
+//! Damping `c m u_t` with `c = pi D / tau` (D = well.toml `fluid.damping`, the damping ratio
+//! of the fixed-free fundamental), Coulomb friction `mu N` from the soft-string side load,
+//! couplings smeared over their rod, a pump with a barrel-pressure state and fluid pound, and
+//! the periodic state: each is documented where it is implemented and in `docs/physics.md`.
+//! Model 3's time-independent axial force is the cycle-mean effective force,
+//! [`PeriodicCycle::mean_effective_force`].
 //!
 //! # True and effective force
 //!

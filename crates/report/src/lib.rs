@@ -10,6 +10,31 @@
 //! - [`build`]: all files of one well's report, in memory (the CLI writes them atomically).
 //!
 //! The same input gives the same bytes (no time stamps, no hash-map order).
+//!
+//! Every file and column the report writes is listed in `docs/formats.md`.
+//!
+//! # Example
+//!
+//! The guide recommendation: two adjacent rod joints of the paper-example well whose side load
+//! per coupling exceeds the 200 lbf threshold give one interval to guide, from the coupling
+//! above the first to the coupling below the second, with a guide 60 % of the way from the
+//! coupling OD (46 mm) to the tubing ID (62 mm):
+//!
+//! ```
+//! use rodwear_report::{recommend, CouplingLoad};
+//! let well = rodwear_well::load_well(std::path::Path::new("../../wells/paper-example"))?;
+//! let joint = |number: usize, x: f64, side_load: f64| CouplingLoad {
+//!     number, x, mean_md: x - 3.0, side_load, max_force_per_length: 0.0,
+//!     contact_fraction: 1.0, radial_loss_per_year: 0.0, guided: false,
+//!     rod_above_top: x - 9.0, rod_below_bottom: x + 9.0, // 9 m rods
+//! };
+//! let loads = [joint(40, 360.0, 950.0), joint(41, 369.0, 1200.0), joint(42, 378.0, 300.0)];
+//! let rec = recommend(&well, &loads, well.wear.guide_threshold);
+//! assert_eq!(rec.intervals.len(), 1);
+//! assert_eq!((rec.intervals[0].from_x, rec.intervals[0].to_x), (351.0, 378.0));
+//! assert!((rec.guides[0].outer_diameter - 0.0556).abs() < 1e-12);
+//! # Ok::<(), rodwear_well::InputError>(())
+//! ```
 
 pub mod guides;
 pub mod html;

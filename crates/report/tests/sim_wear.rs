@@ -1,7 +1,7 @@
 //! The whole chain (well files -> rodwear-sim -> wear accumulator -> report) on a case with a
 //! known answer: a straight hole inclined 30 degrees from the surface. There the rods rest on
 //! the low side with a time-mean contact force equal to the normal component of their buoyant
-//! weight, w sin(a) per metre (physics.md erratum 2 and 7), and every metre of tubing under the
+//! weight, w sin(a) per metre (docs/physics.md, errata 2 and 7), and every metre of tubing under the
 //! string is rubbed twice per cycle over the local stroke, so the frictional energy per metre of
 //! tubing per cycle is w sin(a) x 2 S. Nothing in the report's numbers is taken from a run.
 

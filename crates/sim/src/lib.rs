@@ -43,7 +43,7 @@
 //! node tributary length (N/m, the seed's unit) and side loads are N. The wear accumulator
 //! receives `force_per_length` with `ContactNode::length` = tributary length, so their product
 //! is the node's contact force (the rodwear-wear contract); the contact rule is the well's
-//! (`physical` by default, physics.md erratum 7).
+//! (`physical` by default, docs/physics.md, erratum 7).
 //!
 //! Time stepping: [`run`] plays the periodic cycle back in 5 ms samples with a whole number of
 //! RK4 steps per sample, each at most the stability limit

@@ -1,4 +1,4 @@
-//! The seed's findings on its example well (physics.md section 4), on our reconstruction:
+//! The seed's findings on its example well (docs/physics.md, section 7; seed section 5), on our reconstruction:
 //! the largest contact force in the first deviation section, couplings carrying far more than
 //! rod bodies, model 3's maximum well below model 1's with close means, and the strongest
 //! vibration in the compressed bottom section on the downstroke.

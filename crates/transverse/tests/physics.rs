@@ -1,4 +1,4 @@
-//! Physics checks of the transverse model against analytic answers (physics.md section 5).
+//! Physics checks of the transverse model against analytic answers (docs/physics.md, section 8).
 //! Each test prints its measured error.
 
 #![allow(clippy::unwrap_used)] // tests may unwrap

@@ -37,6 +37,33 @@
 //! is the area-weighted radius of the bodies that wore it; a groove is wider than one angular
 //! sector, so the area of a bin is the largest sum over a window of adjacent sectors as wide as
 //! the groove at the allowed depth.
+//!
+//! The equations, with the life and burst criteria, are also in `docs/physics.md` (section 6).
+//!
+//! # Example
+//!
+//! The crescent a 46 mm coupling cuts 2.75 mm deep into 62 mm tubing is its disk minus the
+//! circle-circle intersection with the bore; [`crescent::groove_depth`] inverts it, and
+//! Barlow gives the burst pressure of the wall left:
+//!
+//! ```
+//! use rodwear_wear::{crescent, life};
+//! let (r, big_r, d) = (0.023, 0.031, 0.00275); // coupling radius, bore radius, depth (m)
+//! let area = crescent::groove_area(r, big_r, d);
+//!
+//! let e = big_r - r + d; // centre distance
+//! let lens = r * r * ((e * e + r * r - big_r * big_r) / (2.0 * e * r)).acos()
+//!     + big_r * big_r * ((e * e + big_r * big_r - r * r) / (2.0 * e * big_r)).acos()
+//!     - 0.5 * ((-e + r + big_r) * (e + r - big_r) * (e - r + big_r) * (e + r + big_r)).sqrt();
+//! let pi_r2 = std::f64::consts::PI * r * r;
+//! assert!((area - (pi_r2 - lens)).abs() < 1e-9 * area);
+//! assert!((crescent::groove_depth(r, big_r, area) - d).abs() < 1e-9);
+//!
+//! // 73 mm OD, 5.5 mm wall, J-55 (55 ksi = 379.2 MPa): half the wall gone halves the burst pressure.
+//! let y = 55e3 * 6_894.757;
+//! let new = life::barlow_burst_pressure(y, 0.0055, 0.073);
+//! assert!((life::barlow_burst_pressure(y, 0.0055 - d, 0.073) - 0.5 * new).abs() < 1e-6 * new);
+//! ```
 
 pub mod crescent;
 pub mod life;
@@ -77,7 +104,7 @@ pub struct ContactFrame<'a> {
     /// MD of each node at this time (s_w = x - (S - u_s(t))), m.
     pub md: &'a [f64],
     /// Contact force per length, N/m, averaged over the step (impulses spread over dt; the
-    /// physical rule of physics.md erratum 7). Zero when not in contact.
+    /// physical rule of docs/physics.md, erratum 7). Zero when not in contact.
     pub force_per_length: &'a [f64],
     /// Contact angle from the high side of the hole, rad, in [0, 2 pi).
     pub angle_from_high_side: &'a [f64],

@@ -10,7 +10,7 @@ const FOOT: f64 = 0.3048;
 const PSI: f64 = 6_894.757_293_168_361;
 const LBF: f64 = 4.448_221_615_260_5;
 
-/// Survey file name next to well.toml: `"survey.csv"` (interfaces.md).
+/// Survey file name next to well.toml: `"survey.csv"` (docs/formats.md).
 pub const SURVEY_FILE: &str = "survey.csv";
 
 /// Tubing minimum yield strength: 55 ksi = 379.2 MPa, the API 5CT J-55 grade, the most common
@@ -74,7 +74,7 @@ pub const RESTITUTION: f64 = 0.3;
 pub const IMPACT_DURATION: f64 = 1e-3;
 /// Viscous damping mu of eq. (15): 0.5 N*s/m2 per metre of rod (assumption).
 pub const TRANSVERSE_DAMPING: f64 = 0.5;
-/// Contact force rule: physical (physics.md erratum 7).
+/// Contact force rule: physical (docs/physics.md, erratum 7).
 pub const CONTACT_RULE: ContactForceRule = ContactForceRule::Physical;
 
 /// Tubing wear factor against steel couplings: 2e-10 1/psi (order of the White-Dawson

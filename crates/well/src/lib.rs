@@ -2,25 +2,41 @@
 //! trajectory with curvature, torsion and a frame that stays finite in straight sections.
 //!
 //! Axis convention (the only one in rodwear): north, east, down. MD positive down from the
-//! wellhead.
-//!
-//! ```no_run
-//! use rodwear_well::{load_well, Trajectory};
-//! # fn main() -> Result<(), rodwear_well::InputError> {
-//! let well = load_well(std::path::Path::new("wells/paper-example"))?; // folder or well.toml
-//! let traj = Trajectory::from_survey(&well.survey)?;
-//! let p = traj.at(400.0); // smooth curve: position, inc/azi, Bishop frame, k1, k2, k, T, ...
-//! let mc = traj.minimum_curvature_positions(); // at the stations
-//! let dls = traj.dogleg_severity(400.0); // rad/m, minimum curvature
-//! # let _ = (p, mc, dls); Ok(()) }
-//! ```
+//! wellhead. The file formats are in `docs/formats.md`, the trajectory's method in
+//! `docs/physics.md` (section 2) and in [`trajectory`].
 //!
 //! - [`parse`]: well.toml ([`load_well`], [`parse_well`]) with errors naming file, line and key.
 //! - [`csv_input`]: survey.csv ([`parse_survey`]) and the measured polished-rod position file.
 //! - [`defaults`]: every default value of well.toml, with its source.
 //! - [`units`]: quantity strings with units, to SI.
-//! - [`trajectory`]: minimum curvature and the smooth trajectory (see its docs for the method).
+//! - [`trajectory`]: minimum curvature and the smooth trajectory.
 //! - [`model`]: the typed, SI well description.
+//!
+//! # Example
+//!
+//! A helix built in code (inclination 30 degrees, azimuth turning 0.01 rad/m, a station every
+//! 2 m) has curvature `p' sin a` and torsion `p' cos a`:
+//!
+//! ```
+//! use rodwear_well::{Station, Survey, Trajectory};
+//! let (inc, turn) = (30f64.to_radians(), 0.01); // rad, rad/m
+//! let stations = (0..=300)
+//!     .map(|i| {
+//!         let md = 2.0 * i as f64;
+//!         Station { md, inclination: inc, azimuth: (turn * md).rem_euclid(std::f64::consts::TAU) }
+//!     })
+//!     .collect();
+//! let survey = Survey { path: "helix.csv".into(), stations };
+//! let traj = Trajectory::from_survey(&survey)?;
+//! let p = traj.at(300.0); // the smooth curve: position, inc/azi, Bishop frame, k1, k2, k, T, ...
+//! assert!((p.curvature - turn * inc.sin()).abs() < 1e-6 * turn);
+//! assert!((p.torsion - turn * inc.cos()).abs() < 1e-6 * turn);
+//! assert!((p.k1.hypot(p.k2) - p.curvature).abs() < 1e-12);
+//! # Ok::<(), rodwear_well::InputError>(())
+//! ```
+//!
+//! A well folder is read with [`load_well`] (the folder or its well.toml), and
+//! `Trajectory::from_survey(&well.survey)` gives its trajectory.
 
 pub mod csv_input;
 pub mod defaults;

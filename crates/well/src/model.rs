@@ -244,7 +244,7 @@ impl TransverseModel {
 /// How the contact force is formed from impacts and sustained contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ContactForceRule {
-    /// Impacts and sustained contact told apart (physics.md erratum 7): the time-averaged
+    /// Impacts and sustained contact told apart (docs/physics.md, erratum 7): the time-averaged
     /// contact force balances the load carried. Used by the wear model.
     Physical,
     /// The seed's literal eq. (30), F_t = F_s + F_n, to reproduce its tables.

@@ -12,7 +12,7 @@
 //! `RF = tan(beta/2) / (beta/2)` (1 for a straight interval), displacement
 //! `dMD / 2 * RF * (t1 + t2)`. Dogleg severity is `beta / dMD`.
 //!
-//! # The smooth curve (physics.md errata 5 and 6)
+//! # The smooth curve (docs/physics.md, errata 5 and 6)
 //! A minimum-curvature well has piecewise constant curvature and zero torsion with jumps at
 //! the stations; the transverse model needs `k'`, `k''` and `T'`. rodwear therefore
 //! interpolates the **unit tangent vector** through the stations:
