@@ -62,8 +62,8 @@ use crate::pump::{PumpParams, PumpState};
 use crate::rod::RodGrid;
 use crate::AxialSnapshot;
 
-/// Standard gravity, m/s2.
-pub const GRAVITY: f64 = 9.80665;
+/// Standard gravity, m/s2 (the one constant of `rodwear_well::units`).
+pub use rodwear_well::units::GRAVITY;
 
 /// Numerical and modelling options of the longitudinal model (defaults documented per field).
 #[derive(Debug, Clone, PartialEq)]

@@ -28,8 +28,8 @@ mod tests {
     #[test]
     fn barlow_matches_api_example() {
         // 2-7/8 in J-55 tubing, 0.217 in wall: 2 * 55 ksi * 0.217 / 2.875 = 8303 psi.
-        let psi = 6_894.757_293_168_361;
-        let p = barlow_burst_pressure(55e3 * psi, 0.217 * 0.0254, 2.875 * 0.0254) / psi;
+        use rodwear_well::units::{INCH, PSI};
+        let p = barlow_burst_pressure(55e3 * PSI, 0.217 * INCH, 2.875 * INCH) / PSI;
         assert!((p - 8302.6).abs() < 0.5, "{p}");
         assert!(barlow_burst_pressure(1.0, -1.0, 1.0).abs() < 1e-300);
     }

@@ -8,14 +8,14 @@ use rodwear_wear::life::SECONDS_PER_YEAR;
 use rodwear_wear::{
     ContactBody, ContactFrame, ContactNode, TubingGrid, WearAccumulator, WearError,
 };
-use rodwear_well::units::{parse_quantity, Dimension};
+use rodwear_well::units::{parse_quantity, Dimension, PSI};
 use rodwear_well::{Tubing, WearSettings};
 
 fn tubing() -> Tubing {
     Tubing {
         inner_diameter: 0.062,
         outer_diameter: 0.073,
-        yield_strength: 55e3 * 6_894.757_293_168_361,
+        yield_strength: 55e3 * PSI,
         wellhead_pressure: 0.5e6,
     }
 }

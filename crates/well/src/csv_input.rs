@@ -10,8 +10,7 @@ use std::path::Path;
 use crate::error::InputError;
 use crate::survey::{Station, Survey};
 
-const FOOT: f64 = 0.3048;
-const INCH: f64 = 0.0254;
+use crate::units::{FOOT, INCH};
 
 /// Largest change of direction allowed between two neighbouring survey stations, degrees.
 /// Real surveys change by a few degrees per station; beyond this the survey is almost surely

@@ -5,10 +5,7 @@
 
 use crate::model::{ContactForceRule, TransverseModel};
 
-const INCH: f64 = 0.0254;
-const FOOT: f64 = 0.3048;
-const PSI: f64 = 6_894.757_293_168_361;
-const LBF: f64 = 4.448_221_615_260_5;
+use crate::units::{FOOT, INCH, LBF, PSI};
 
 /// Survey file name next to well.toml: `"survey.csv"` (interfaces.md).
 pub const SURVEY_FILE: &str = "survey.csv";

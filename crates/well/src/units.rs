@@ -73,12 +73,18 @@ impl fmt::Display for Dimension {
     }
 }
 
-const INCH: f64 = 0.0254;
-const FOOT: f64 = 0.3048;
-const POUND: f64 = 0.453_592_37;
-const LBF: f64 = 4.448_221_615_260_5;
-const PSI: f64 = 6_894.757_293_168_361;
-const GRAVITY: f64 = 9.806_65;
+/// One inch, m (exact).
+pub const INCH: f64 = 0.0254;
+/// One international foot, m (exact).
+pub const FOOT: f64 = 0.3048;
+/// One avoirdupois pound, kg (exact).
+pub const POUND: f64 = 0.453_592_37;
+/// One pound-force, N (exact: POUND times standard gravity).
+pub const LBF: f64 = 4.448_221_615_260_5;
+/// One pound-force per square inch, Pa.
+pub const PSI: f64 = 6_894.757_293_168_361;
+/// Standard gravity, m/s2 (exact), the factor of kgf.
+pub const GRAVITY: f64 = 9.806_65;
 
 /// (unit spelling, dimension, factor to SI).
 const UNITS: &[(&str, Dimension, f64)] = &[
