@@ -6,7 +6,7 @@ use std::path::PathBuf;
 /// A problem with something the user wrote. Commands exit with status 2 on these.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
-    /// File at fault.
+    /// File at fault; empty for a well built or changed in code (see [`InputError::in_code`]).
     pub file: PathBuf,
     /// 1-based line, where known.
     pub line: Option<usize>,
@@ -25,6 +25,11 @@ impl InputError {
             message: message.into(),
         }
     }
+    /// A problem with a value set in code: no file, no line; give it a field path with
+    /// [`InputError::field`]. Shown as `rods[1].rod_length: message`.
+    pub fn in_code(message: impl Into<String>) -> Self {
+        InputError::new(PathBuf::new(), message)
+    }
     pub fn at_line(mut self, line: usize) -> Self {
         self.line = Some(line);
         self
@@ -36,13 +41,16 @@ impl InputError {
 }
 
 impl fmt::Display for InputError {
-    /// `wells/x/survey.csv:7: md_m: 350 m is not greater than the previous station (350 m)`
+    /// `wells/x/survey.csv:7: md_m: 350 m is not greater than the previous station (350 m)`;
+    /// without a file, `field: message`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
+        if !self.file.as_os_str().is_empty() {
+            write!(f, "{}", self.file.display())?;
+            if let Some(line) = self.line {
+                write!(f, ":{line}")?;
+            }
+            write!(f, ": ")?;
         }
-        write!(f, ": ")?;
         if let Some(field) = &self.field {
             write!(f, "{field}: ")?;
         }

@@ -21,6 +21,8 @@
 //! - [`units`]: quantity strings with units, to SI.
 //! - [`trajectory`]: minimum curvature and the smooth trajectory (see its docs for the method).
 //! - [`model`]: the typed, SI well description.
+//! - [`validate`]: [`Well::validate`], the physical and consistency checks of a well however it
+//!   was made.
 
 pub mod csv_input;
 pub mod defaults;
@@ -29,6 +31,7 @@ pub mod model;
 pub mod survey;
 pub mod trajectory;
 pub mod units;
+pub mod validate;
 
 pub use error::InputError;
 pub use model::*;

@@ -1,0 +1,176 @@
+//! Reading well.toml and survey.csv into [`Well`], with errors naming file, line and field.
+//!
+//! well.toml is read with serde into "raw" structs that keep the span of every value
+//! (`toml::Spanned`), so that every message names the file, the 1-based line and the key path
+//! (`rods[0].diameter`; array indices are 0-based). Unknown keys are errors
+//! (`deny_unknown_fields`). Every physical quantity is a string with its unit (see
+//! [`crate::units`]); dimensionless values are plain numbers. Left-out keys take the defaults
+//! of [`crate::defaults`], where one exists.
+//!
+//! One file per table ([`tubing`], [`rods`], [`guides`], [`pump`], [`fluid`], [`unit`],
+//! [`longitudinal`], [`transverse`], [`wear`]): each reads its table into the model type and
+//! runs that table's checks of [`crate::validate`] on it, the same checks as
+//! [`Well::validate`], with messages naming the line and the value as written.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::defaults as d;
+use crate::model::*;
+use crate::{InputError, Survey};
+
+pub use crate::csv_input::parse_survey;
+
+mod ctx;
+pub mod fluid;
+pub mod guides;
+pub mod longitudinal;
+pub mod pump;
+pub mod rods;
+pub mod transverse;
+pub mod tubing;
+pub mod unit;
+pub mod wear;
+
+use ctx::Ctx;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWell {
+    name: Option<Spanned<String>>,
+    survey: Option<Spanned<String>>,
+    tubing: Spanned<tubing::RawTubing>,
+    rods: Vec<Spanned<rods::RawRod>>,
+    #[serde(default)]
+    guides: Vec<Spanned<guides::RawGuide>>,
+    pump: Spanned<pump::RawPump>,
+    fluid: Option<fluid::RawFluid>,
+    unit: Spanned<unit::RawUnit>,
+    longitudinal: Option<longitudinal::RawLongitudinal>,
+    transverse: Option<transverse::RawTransverse>,
+    wear: Option<wear::RawWear>,
+}
+
+/// Read a well from its folder or its well.toml.
+///
+/// Reads well.toml, the survey it names (default `survey.csv`, relative to well.toml), and a
+/// measured polished-rod position file if the unit is `measured`; checks physical sanity
+/// and that the rod string fits in the survey; builds the trajectory once to check it.
+pub fn load_well(path: &Path) -> Result<Well, InputError> {
+    let toml_path = well_toml_path(path);
+    let text = std::fs::read_to_string(&toml_path).map_err(|e| {
+        let what = if e.kind() == std::io::ErrorKind::NotFound {
+            "file not found (a well is a folder with well.toml and survey.csv)".to_string()
+        } else {
+            format!("cannot read: {e}")
+        };
+        InputError::new(&toml_path, what)
+    })?;
+    parse_well_at(&text, &toml_path, |_, _| {})
+}
+
+/// The well.toml of a WELL argument: the folder's well.toml, or the path itself.
+pub fn well_toml_path(path: &Path) -> PathBuf {
+    if path.is_dir() {
+        path.join("well.toml")
+    } else {
+        path.to_path_buf()
+    }
+}
+
+/// Parse well.toml text as if read from `toml_path`: the files it names are read relative to
+/// that folder, each one read is passed to `on_read(name as written, contents)`, and the
+/// well's default name is the folder's.
+pub fn parse_well_at(
+    text: &str,
+    toml_path: &Path,
+    mut on_read: impl FnMut(&str, &str),
+) -> Result<Well, InputError> {
+    let dir = toml_path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    let default_name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "well".to_string());
+    parse_well(text, toml_path, &default_name, |rel| {
+        let p = dir.join(rel);
+        let t = std::fs::read_to_string(&p);
+        if let Ok(t) = &t {
+            on_read(rel, t);
+        }
+        (p, t)
+    })
+}
+
+/// Parse well.toml text. `read` loads a file named in it (survey, position file), relative
+/// to the well folder, returning its resolved path and contents. Exposed for tests and fuzzing.
+pub fn parse_well(
+    text: &str,
+    toml_path: &Path,
+    default_name: &str,
+    mut read: impl FnMut(&str) -> (PathBuf, std::io::Result<String>),
+) -> Result<Well, InputError> {
+    let cx = Ctx::new(toml_path, text);
+    let raw: RawWell = toml::from_str(text).map_err(|e| cx.toml_error(&e))?;
+
+    let name = raw
+        .name
+        .as_ref()
+        .map(|n| n.get_ref().clone())
+        .unwrap_or_else(|| default_name.to_string());
+
+    // Survey.
+    let (survey_rel, survey_line) = match &raw.survey {
+        Some(s) => (s.get_ref().clone(), cx.line(&s.span())),
+        None => (d::SURVEY_FILE.to_string(), 1),
+    };
+    let (survey_path, survey_text) = read(&survey_rel);
+    let survey_text = survey_text.map_err(|e| {
+        let what = if e.kind() == std::io::ErrorKind::NotFound {
+            "file not found".to_string()
+        } else {
+            format!("cannot read: {e}")
+        };
+        InputError::new(
+            &survey_path,
+            format!("{what} (named by {}:{survey_line})", toml_path.display()),
+        )
+    })?;
+    let survey: Survey = parse_survey(&survey_text, &survey_path)?;
+
+    let tubing = tubing::parse(&cx, &raw.tubing)?;
+    let rods = rods::parse(&cx, &raw.rods, &tubing, &survey)?;
+    let string_length: f64 = rods.iter().map(|r| r.length).sum();
+    let guides = guides::parse(&cx, &raw.guides, &tubing, &rods)?;
+    let pump = pump::parse(&cx, &raw.pump)?;
+    let fluid = fluid::parse(&cx, raw.fluid.as_ref(), &rods)?;
+    let unit = unit::parse(&cx, &raw.unit, &mut read)?;
+    let longitudinal = longitudinal::parse(&cx, raw.longitudinal.as_ref(), string_length)?;
+    let transverse = transverse::parse(&cx, raw.transverse.as_ref(), &rods)?;
+    let wear = wear::parse(&cx, raw.wear.as_ref())?;
+
+    let well = Well {
+        name,
+        toml_path: toml_path.to_path_buf(),
+        survey,
+        tubing,
+        rods,
+        guides,
+        pump,
+        fluid,
+        unit,
+        longitudinal,
+        transverse,
+        wear,
+    };
+    // What is left of the checks: the unit as a whole, and that the trajectory builds
+    // (parse_survey has checked everything it needs).
+    let check = cx.checker();
+    check.unit(&well.unit)?;
+    check.survey(&well)?;
+    Ok(well)
+}
