@@ -23,6 +23,13 @@ impl SimModel {
         let mut well = load_well(&config.well).map_err(|e| ModelError::Input(e.to_string()))?;
         well.transverse.model = model;
         well.transverse.node_spacing = config.node_spacing;
+        // The FMU's parameters replace well.toml's: the well must pass its checks again.
+        well.validate().map_err(|e| {
+            ModelError::Input(format!(
+                "{e} (the FMU's parameters over {})",
+                well.toml_path.display()
+            ))
+        })?;
         let opts = SimOptions {
             model: Some(model),
             depth_bins: CONTACT_BINS,
@@ -70,5 +77,34 @@ impl CoSimModel for SimModel {
 
     fn clone_box(&self) -> Box<dyn CoSimModel> {
         Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(node_spacing: f64) -> ModelConfig {
+        ModelConfig {
+            well: std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../wells/paper-example"),
+            model: 1,
+            node_spacing,
+            use_internal_unit: true,
+        }
+    }
+
+    #[test]
+    fn a_node_spacing_longer_than_a_rod_is_refused_naming_the_field() {
+        match SimModel::build(&config(100.0)) {
+            Err(ModelError::Input(m)) => {
+                assert!(
+                    m.starts_with("transverse.node_spacing: 100 m is longer than a rod"),
+                    "{m}"
+                );
+                assert!(m.contains("paper-example"), "{m}");
+            }
+            Err(e) => panic!("wrong error: {e}"),
+            Ok(_) => panic!("accepted a node spacing of 100 m"),
+        }
     }
 }

@@ -121,3 +121,29 @@ fn doubling_the_wear_factors_halves_the_life_and_changes_nothing_else() {
         soft.max_side_load_n.to_bits()
     );
 }
+
+#[test]
+fn an_override_that_makes_the_well_invalid_is_an_error_naming_the_override() {
+    // Valid TOML and a valid length, but longer than a rod: the checks of Well::validate
+    // (run by the parser on the overridden text) refuse it, at the manifest line.
+    let m =
+        manifest("[[run]]\nid = \"coarse\"\nwell = \".\"\ntransverse.node_spacing = \"100 m\"\n");
+    let e = match SimRunner::new().prepare(&m.runs[0]) {
+        Err(RunError::Input(e)) => e,
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("a node spacing of 100 m was accepted"),
+    };
+    assert_eq!(
+        (e.file.as_path(), e.line, e.field.as_deref()),
+        (
+            Path::new("m.toml"),
+            Some(5),
+            Some("transverse.node_spacing")
+        ),
+        "{e}"
+    );
+    assert!(
+        e.message.starts_with("\"100 m\" is longer than a rod") && e.message.contains("overriding"),
+        "{e}"
+    );
+}

@@ -24,24 +24,13 @@ fn rodwear(args: &[&str]) -> (i32, String, String) {
 
 const SURVEY: &str = "md_m,inc_deg,azi_deg\n0,0,0\n300,0,0\n400,10,45\n800,10,45\n1000,12,50\n";
 
-const WELL: &str = r#"name = "t"
-[tubing]
-inner_diameter = "62 mm"
-outer_diameter = "73 mm"
-
-[[rods]]
-diameter = "22 mm"
-length = "900 m"
-rod_length = "9 m"
-coupling_diameter = "46 mm"
-
-[pump]
-plunger_diameter = "38.1 mm"
-
-[unit]
-stroke = "3 m"
-speed = "6 spm"
-"#;
+/// The minimal well.toml of `rodwear_well::examples`, named "t" (its lines one below).
+static WELL: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    format!(
+        "name = \"t\"\n{}",
+        rodwear_well::examples::MINIMAL_WELL_TOML
+    )
+});
 
 /// A temporary well folder with the given well.toml and survey.csv (None: no file).
 fn well(toml: Option<&str>, survey: Option<&str>) -> tempfile::TempDir {
@@ -144,7 +133,7 @@ fn writes_the_trajectory_of_the_paper_well() {
 
 #[test]
 fn spacing_takes_a_unit_and_the_well_toml_path_works() {
-    let d = well(Some(WELL), Some(SURVEY));
+    let d = well(Some(WELL.as_str()), Some(SURVEY));
     let out = d.path().join("o");
     let toml = d.path().join("well.toml");
     let (code, _, stderr) = rodwear(&[
@@ -183,7 +172,7 @@ fn spacing_takes_a_unit_and_the_well_toml_path_works() {
 #[test]
 fn azimuth_360_and_minus_10_are_normalised() {
     let d = well(
-        Some(WELL),
+        Some(WELL.as_str()),
         Some("md_m,inc_deg,azi_deg\n0,0,0\n300,5,360\n600,10,-10\n1000,10,-10\n"),
     );
     let out = d.path().join("o");
@@ -219,13 +208,13 @@ fn missing_well_toml() {
 
 #[test]
 fn missing_survey_file() {
-    let d = well(Some(WELL), None);
+    let d = well(Some(WELL.as_str()), None);
     bad(d.path(), "survey.csv", None, None, "not found");
 }
 
 #[test]
 fn missing_column() {
-    let d = well(Some(WELL), Some("md_m,inc_deg\n0,0\n1000,0\n"));
+    let d = well(Some(WELL.as_str()), Some("md_m,inc_deg\n0,0\n1000,0\n"));
     bad(
         d.path(),
         "survey.csv",
@@ -237,7 +226,10 @@ fn missing_column() {
 
 #[test]
 fn unknown_column() {
-    let d = well(Some(WELL), Some("md_m,inc_deg,azimuth\n0,0,0\n1000,0,0\n"));
+    let d = well(
+        Some(WELL.as_str()),
+        Some("md_m,inc_deg,azimuth\n0,0,0\n1000,0,0\n"),
+    );
     bad(
         d.path(),
         "survey.csv",
@@ -250,7 +242,7 @@ fn unknown_column() {
 #[test]
 fn non_numeric_cell() {
     let d = well(
-        Some(WELL),
+        Some(WELL.as_str()),
         Some("md_m,inc_deg,azi_deg\n0,0,0\n\n# comment\n500,five,0\n1000,0,0\n"),
     );
     bad(
@@ -265,7 +257,7 @@ fn non_numeric_cell() {
 #[test]
 fn nan_cell() {
     let d = well(
-        Some(WELL),
+        Some(WELL.as_str()),
         Some("md_m,inc_deg,azi_deg\n0,0,0\n500,0,NaN\n1000,0,0\n"),
     );
     bad(
@@ -280,7 +272,7 @@ fn nan_cell() {
 #[test]
 fn md_not_increasing() {
     let d = well(
-        Some(WELL),
+        Some(WELL.as_str()),
         Some("md_m,inc_deg,azi_deg\n0,0,0\n350,0,0\n350,1,0\n1000,1,0\n"),
     );
     bad(
@@ -295,7 +287,7 @@ fn md_not_increasing() {
 #[test]
 fn inclination_outside_0_180() {
     let d = well(
-        Some(WELL),
+        Some(WELL.as_str()),
         Some("md_m,inc_deg,azi_deg\n0,0,0\n500,-2,0\n1000,0,0\n"),
     );
     bad(
@@ -306,7 +298,7 @@ fn inclination_outside_0_180() {
         "outside [0, 180]",
     );
     let d = well(
-        Some(WELL),
+        Some(WELL.as_str()),
         Some("md_ft,inc_rad,azi_deg\n0,0,0\n2000,3.2,0\n4000,3.2,0\n"),
     );
     bad(
@@ -418,7 +410,7 @@ fn physically_impossible_geometry() {
         "does not fit in the tubing",
     );
     // Negative wear factor.
-    let t = format!("{WELL}\n[wear]\ntubing_wear_factor = \"-1e-10 1/psi\"\n");
+    let t = format!("{}\n[wear]\ntubing_wear_factor = \"-1e-10 1/psi\"\n", *WELL);
     let d = well(Some(&t), Some(SURVEY));
     bad(
         d.path(),

@@ -227,6 +227,8 @@ pub fn prepare(
         guided_well
             .guides
             .extend(recommendation.guides.iter().cloned());
+        // A well changed in code: the recommended guides must pass the well's checks.
+        guided_well.validate()?;
         let g = simulate(&guided_well, opts, Some("guides"), progress)?;
         let wear = g
             .wear

@@ -9,48 +9,9 @@
 
 use std::f64::consts::PI;
 
-const WELL_TOML: &str = r#"
-name = "straight-30"
-survey = "survey.csv"
-
-[tubing]
-inner_diameter = "62 mm"
-outer_diameter = "73 mm"
-
-[[rods]]
-diameter = "22 mm"
-length = "306 m"
-rod_length = "9 m"
-coupling_diameter = "46 mm"
-coupling_length = "0.1 m"
-density = "7800 kg/m3"
-elastic_modulus = "210 GPa"
-
-[pump]
-plunger_diameter = "38.1 mm"
-intake_pressure = "1 MPa"
-
-[fluid]
-density = "900 kg/m3"
-
-[unit]
-kind = "harmonic"
-stroke = "3 m"
-speed = "6 spm"
-
-[transverse]
-model = 1
-node_spacing = "0.5 m"
-"#;
-
-const SURVEY: &str = "md_m,inc_deg,azi_deg\n0,30,0\n500,30,0\n";
-
 #[test]
 fn straight_inclined_hole_wears_the_low_side_by_contact_force_times_sliding_distance() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("well.toml"), WELL_TOML).unwrap();
-    std::fs::write(dir.path().join("survey.csv"), SURVEY).unwrap();
-    let well = rodwear_well::load_well(dir.path()).unwrap();
+    let well = rodwear_well::examples::straight_inclined_30().unwrap();
     let opts = rodwear_report::PipelineOptions {
         cycles: 2,
         compare_guides: false,

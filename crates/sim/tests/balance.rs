@@ -9,50 +9,9 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
-const WELL_TOML: &str = r#"
-name = "straight-30"
-survey = "survey.csv"
-
-[tubing]
-inner_diameter = "62 mm"
-outer_diameter = "73 mm"
-
-[[rods]]
-diameter = "22 mm"
-length = "306 m"
-rod_length = "9 m"
-coupling_diameter = "46 mm"
-coupling_length = "0.1 m"
-density = "7800 kg/m3"
-elastic_modulus = "210 GPa"
-
-[pump]
-plunger_diameter = "38.1 mm"
-intake_pressure = "1 MPa"
-
-[fluid]
-density = "900 kg/m3"
-
-[unit]
-kind = "harmonic"
-stroke = "3 m"
-speed = "6 spm"
-
-[transverse]
-model = 1
-node_spacing = "0.5 m"
-"#;
-
-const SURVEY: &str = "md_m,inc_deg,azi_deg\n0,30,0\n500,30,0\n";
-
 #[test]
 fn side_loads_balance_the_buoyant_weight_in_a_straight_inclined_hole() {
-    let dir = std::env::temp_dir().join(format!("rodwear-sim-balance-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("well.toml"), WELL_TOML).unwrap();
-    std::fs::write(dir.join("survey.csv"), SURVEY).unwrap();
-    let well = rodwear_well::load_well(&dir).unwrap();
-    std::fs::remove_dir_all(&dir).ok();
+    let well = rodwear_well::examples::straight_inclined_30().unwrap();
     let run = rodwear_sim::run(
         &well,
         &rodwear_sim::SimOptions {

@@ -103,13 +103,10 @@ pub fn tubing_wear_factor(
 /// Why a wear model could not be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WearError {
-    #[error("tubing: inner diameter {inner_diameter} m and outer diameter {outer_diameter} m must be positive with OD > ID")]
-    BadTubing {
-        inner_diameter: f64,
-        outer_diameter: f64,
-    },
-    #[error("tubing: yield strength {0} Pa must be positive")]
-    BadYieldStrength(f64),
+    /// The tubing or the wear settings fail the well's checks ([`Tubing::validate`],
+    /// [`WearSettings::validate`]); the error names the field.
+    #[error("{0}")]
+    Invalid(rodwear_well::InputError),
     #[error("wear grid: bin length {bin_length} m, {bins} bins and {sectors} sectors (need bin length > 0, at least one bin and one sector)")]
     BadGrid {
         bin_length: f64,
@@ -131,12 +128,6 @@ pub enum WearError {
         x: f64,
         length: f64,
         wear_factor: f64,
-    },
-    #[error("wear.{field} = {value}: {rule}")]
-    BadSetting {
-        field: &'static str,
-        value: f64,
-        rule: &'static str,
     },
 }
 
@@ -246,17 +237,9 @@ impl WearAccumulator {
         settings: &WearSettings,
         grid: TubingGrid,
     ) -> Result<Self, WearError> {
-        let (id, od) = (tubing.inner_diameter, tubing.outer_diameter);
-        if !(id > 0.0 && od > id && od.is_finite()) {
-            return Err(WearError::BadTubing {
-                inner_diameter: id,
-                outer_diameter: od,
-            });
-        }
-        if !(tubing.yield_strength > 0.0 && tubing.yield_strength.is_finite()) {
-            return Err(WearError::BadYieldStrength(tubing.yield_strength));
-        }
-        validate_settings(settings)?;
+        tubing.validate().map_err(WearError::Invalid)?;
+        settings.validate().map_err(WearError::Invalid)?;
+        let id = tubing.inner_diameter;
         if !(grid.bin_length > 0.0 && grid.bins > 0 && grid.sectors > 0) {
             return Err(WearError::BadGrid {
                 bin_length: grid.bin_length,
@@ -703,39 +686,6 @@ fn dominant_body(area: &[f64; 3]) -> Option<ContactBody> {
         |best, (k, &a)| if a > best.1 { (k, a) } else { best },
     );
     (a > 0.0).then_some(bodies[k])
-}
-
-/// Check the wear settings (the well parser checks them too, with file and line).
-pub fn validate_settings(s: &WearSettings) -> Result<(), WearError> {
-    let nonneg = |field: &'static str, v: f64| {
-        if v >= 0.0 && v.is_finite() {
-            Ok(())
-        } else {
-            Err(WearError::BadSetting {
-                field,
-                value: v,
-                rule: "a wear factor must be finite and not negative",
-            })
-        }
-    };
-    nonneg("tubing_wear_factor", s.tubing_wear_factor)?;
-    nonneg("rod_body_wear_factor", s.rod_body_wear_factor)?;
-    nonneg("coupling_wear_factor", s.coupling_wear_factor)?;
-    if !(s.runtime_fraction > 0.0 && s.runtime_fraction <= 1.0) {
-        return Err(WearError::BadSetting {
-            field: "runtime_fraction",
-            value: s.runtime_fraction,
-            rule: "the share of the year the unit runs must be in (0, 1]",
-        });
-    }
-    if !(s.allowed_wall_loss > 0.0 && s.allowed_wall_loss < 1.0) {
-        return Err(WearError::BadSetting {
-            field: "allowed_wall_loss",
-            value: s.allowed_wall_loss,
-            rule: "the fraction of the wall allowed to wear away must be in (0, 1)",
-        });
-    }
-    Ok(())
 }
 
 /// Wear of one MD bin of the tubing.

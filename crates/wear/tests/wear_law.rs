@@ -364,19 +364,13 @@ fn bad_inputs_are_rejected_with_the_facts() {
     s.runtime_fraction = 1.2;
     assert!(matches!(
         WearAccumulator::new(vec![], &tubing(), &s, grid),
-        Err(WearError::BadSetting {
-            field: "runtime_fraction",
-            ..
-        })
+        Err(WearError::Invalid(e)) if e.field.as_deref() == Some("wear.runtime_fraction")
     ));
     let mut s = settings();
     s.allowed_wall_loss = 0.0;
     assert!(matches!(
         WearAccumulator::new(vec![], &tubing(), &s, grid),
-        Err(WearError::BadSetting {
-            field: "allowed_wall_loss",
-            ..
-        })
+        Err(WearError::Invalid(e)) if e.field.as_deref() == Some("wear.allowed_wall_loss")
     ));
     let mut s = settings();
     s.tubing_wear_factor = -1e-14;

@@ -21,12 +21,14 @@
 //! - [`units`]: quantity strings with units, to SI.
 //! - [`trajectory`]: minimum curvature and the smooth trajectory (see its docs for the method).
 //! - [`model`]: the typed, SI well description.
+//! - [`examples`]: wells the tests share, built in code or from text.
 //! - [`validate`]: [`Well::validate`], the physical and consistency checks of a well however it
 //!   was made.
 
 pub mod csv_input;
 pub mod defaults;
 pub mod error;
+pub mod examples;
 pub mod model;
 pub mod survey;
 pub mod trajectory;

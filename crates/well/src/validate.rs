@@ -48,6 +48,20 @@ impl Well {
     }
 }
 
+impl Tubing {
+    /// The checks of `[tubing]` alone (for a stage given only the tubing).
+    pub fn validate(&self) -> Result<(), InputError> {
+        Checker { src: &InCode }.tubing(self)
+    }
+}
+
+impl WearSettings {
+    /// The checks of `[wear]` alone (for a stage given only the wear settings).
+    pub fn validate(&self) -> Result<(), InputError> {
+        Checker { src: &InCode }.wear(self)
+    }
+}
+
 /// How a value was written, where it was written: what a message about it shows.
 pub(crate) struct Written {
     pub line: usize,
@@ -143,19 +157,30 @@ impl Checker<'_> {
         self.src.error(v.line, &v.field, message)
     }
 
-    pub fn positive(&self, v: &Val) -> R {
-        if v.si > 0.0 {
+    /// A value set in code may be infinite or NaN; one read from a file cannot.
+    fn finite(&self, v: &Val) -> R {
+        if v.si.is_finite() {
             Ok(())
         } else {
-            Err(self.err(v, format!("{} must be greater than zero", v.text)))
+            Err(self.err(v, format!("{} is not a finite number", v.text)))
         }
     }
 
-    pub fn non_negative(&self, v: &Val) -> R {
-        if v.si >= 0.0 {
-            Ok(())
+    /// Greater than zero (and finite).
+    pub fn positive(&self, v: &Val) -> R {
+        if v.si <= 0.0 {
+            Err(self.err(v, format!("{} must be greater than zero", v.text)))
         } else {
+            self.finite(v)
+        }
+    }
+
+    /// Zero or more (and finite).
+    pub fn non_negative(&self, v: &Val) -> R {
+        if v.si < 0.0 {
             Err(self.err(v, format!("{} must not be negative", v.text)))
+        } else {
+            self.finite(v)
         }
     }
 
@@ -171,7 +196,7 @@ impl Checker<'_> {
     /// `a` must be larger than `b` (named `what`).
     pub fn larger(&self, a: &Val, b: &Val, what: &str) -> R {
         if a.si > b.si {
-            Ok(())
+            self.finite(a)
         } else {
             Err(self.err(
                 a,

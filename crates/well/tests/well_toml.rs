@@ -8,23 +8,8 @@ use rodwear_well::{defaults, parse_well, InputError, RodKind, UnitKind, Well};
 
 const SURVEY: &str = "md_m,inc_deg,azi_deg\n0,0,0\n300,0,0\n600,20,30\n2000,20,30\n";
 
-const BASE: &str = r#"[tubing]
-inner_diameter = "62 mm"
-outer_diameter = "73 mm"
-
-[[rods]]
-diameter = "22 mm"
-length = "900 m"
-rod_length = "9 m"
-coupling_diameter = "46 mm"
-
-[pump]
-plunger_diameter = "38.1 mm"
-
-[unit]
-stroke = "3 m"
-speed = "6 spm"
-"#;
+/// The minimal well.toml (tubing, one taper, pump, harmonic unit).
+use rodwear_well::examples::MINIMAL_WELL_TOML as BASE;
 
 fn parse_with(text: &str, files: &[(&str, &str)]) -> Result<Well, InputError> {
     parse_well(text, Path::new("w/well.toml"), "w", |name| {

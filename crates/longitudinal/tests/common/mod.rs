@@ -34,43 +34,13 @@ pub fn paper_well() -> Well {
             path: PathBuf::new(),
             stations: vec![],
         },
-        tubing: Tubing {
-            inner_diameter: 0.062,
-            outer_diameter: 0.073,
-            yield_strength: 379e6,
-            wellhead_pressure: 0.5e6,
-        },
         rods: vec![RodTaper {
             coupling_diameter: 0.046,
             coupling_length: 0.1,
             ..plain_rod(1305.0)
         }],
-        guides: vec![],
-        pump: Pump {
-            plunger_diameter: 0.0381,
-            intake_pressure: 1e6,
-            fillage: 1.0,
-            friction: 500.0,
-        },
-        fluid: Fluid {
-            density: 900.0,
-            damping: 0.05,
-        },
-        unit: PumpingUnit {
-            kind: UnitKind::Harmonic,
-            stroke: 6.0,
-            speed: 0.1,
-        },
-        longitudinal: LongitudinalSettings::default(),
-        transverse: TransverseSettings::default(),
-        wear: WearSettings {
-            tubing_wear_factor: 2e-10 / 6894.757,
-            rod_body_wear_factor: 2e-10 / 6894.757,
-            coupling_wear_factor: 1e-10 / 6894.757,
-            runtime_fraction: 0.95,
-            allowed_wall_loss: 0.5,
-            guide_threshold: 890.0,
-        },
+        // Tubing, pump, fluid, unit and settings of the shared J-shaped well: the same values.
+        ..rodwear_well::examples::j_shaped()
     }
 }
 

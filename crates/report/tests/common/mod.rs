@@ -7,7 +7,6 @@
 pub mod chromium;
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
 
 use rodwear_report::{
     recommend, side_load_per_coupling, AxialRow, Cards, ContactMap, GuidedRun, ReportInput,
@@ -22,77 +21,7 @@ use rodwear_well::*;
 pub const PSI: f64 = 6_894.757_293_168_361;
 
 pub fn mock_well() -> Well {
-    Well {
-        name: "mock-j".into(),
-        toml_path: PathBuf::from("wells/mock/well.toml"),
-        survey: Survey {
-            path: PathBuf::new(),
-            stations: vec![
-                Station {
-                    md: 0.0,
-                    inclination: 0.0,
-                    azimuth: 0.0,
-                },
-                Station {
-                    md: 300.0,
-                    inclination: 0.0,
-                    azimuth: 0.0,
-                },
-                Station {
-                    md: 400.0,
-                    inclination: 0.3,
-                    azimuth: 0.5,
-                },
-                Station {
-                    md: 900.0,
-                    inclination: 0.3,
-                    azimuth: 0.5,
-                },
-            ],
-        },
-        tubing: Tubing {
-            inner_diameter: 0.062,
-            outer_diameter: 0.073,
-            yield_strength: 55e3 * PSI,
-            wellhead_pressure: 0.5e6,
-        },
-        rods: vec![RodTaper {
-            kind: RodKind::Rod,
-            diameter: 0.022,
-            length: 900.0,
-            rod_length: 9.0,
-            coupling_diameter: 0.046,
-            coupling_length: 0.1,
-            density: 7800.0,
-            elastic_modulus: 210e9,
-        }],
-        guides: vec![],
-        pump: Pump {
-            plunger_diameter: 0.0381,
-            intake_pressure: 1e6,
-            fillage: 1.0,
-            friction: 500.0,
-        },
-        fluid: Fluid {
-            density: 900.0,
-            damping: 0.05,
-        },
-        unit: PumpingUnit {
-            kind: UnitKind::Harmonic,
-            stroke: 6.0,
-            speed: 0.1,
-        },
-        longitudinal: LongitudinalSettings::default(),
-        transverse: TransverseSettings::default(),
-        wear: WearSettings {
-            tubing_wear_factor: 2e-10 / PSI,
-            rod_body_wear_factor: 2e-10 / PSI,
-            coupling_wear_factor: 1e-10 / PSI,
-            runtime_fraction: 0.95,
-            allowed_wall_loss: 0.5,
-            guide_threshold: 200.0 * 4.448_221_615_260_5,
-        },
-    }
+    rodwear_well::examples::j_shaped()
 }
 
 pub fn mock_trajectory() -> Vec<TrajectoryRow> {
