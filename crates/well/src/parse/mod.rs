@@ -7,8 +7,8 @@
 //! [`crate::units`]); dimensionless values are plain numbers. Left-out keys take the defaults
 //! of [`crate::defaults`], where one exists.
 //!
-//! One file per table ([`tubing`], [`rods`], [`guides`], [`pump`], [`fluid`], [`unit`],
-//! [`longitudinal`], [`transverse`], [`wear`]): each reads its table into the model type and
+//! One file per table (`tubing.rs`, `rods.rs`, `guides.rs`, `pump.rs`, `fluid.rs`, `unit.rs`,
+//! `longitudinal.rs`, `transverse.rs`, `wear.rs`): each reads its table into the model type and
 //! runs that table's checks of [`crate::validate`] on it, the same checks as
 //! [`Well::validate`], with messages naming the line and the value as written.
 
@@ -24,15 +24,15 @@ use crate::{InputError, Survey};
 pub use crate::csv_input::parse_survey;
 
 mod ctx;
-pub mod fluid;
-pub mod guides;
-pub mod longitudinal;
-pub mod pump;
-pub mod rods;
-pub mod transverse;
-pub mod tubing;
-pub mod unit;
-pub mod wear;
+mod fluid;
+mod guides;
+mod longitudinal;
+mod pump;
+mod rods;
+mod transverse;
+mod tubing;
+mod unit;
+mod wear;
 
 use ctx::Ctx;
 
