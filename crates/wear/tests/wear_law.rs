@@ -8,14 +8,14 @@ use rodwear_wear::life::SECONDS_PER_YEAR;
 use rodwear_wear::{
     ContactBody, ContactFrame, ContactNode, TubingGrid, WearAccumulator, WearError,
 };
-use rodwear_well::units::{parse_quantity, Dimension};
+use rodwear_well::units::{parse_quantity, Dimension, PSI};
 use rodwear_well::{Tubing, WearSettings};
 
 fn tubing() -> Tubing {
     Tubing {
         inner_diameter: 0.062,
         outer_diameter: 0.073,
-        yield_strength: 55e3 * 6_894.757_293_168_361,
+        yield_strength: 55e3 * PSI,
         wellhead_pressure: 0.5e6,
     }
 }
@@ -364,19 +364,13 @@ fn bad_inputs_are_rejected_with_the_facts() {
     s.runtime_fraction = 1.2;
     assert!(matches!(
         WearAccumulator::new(vec![], &tubing(), &s, grid),
-        Err(WearError::BadSetting {
-            field: "runtime_fraction",
-            ..
-        })
+        Err(WearError::Invalid(e)) if e.field.as_deref() == Some("wear.runtime_fraction")
     ));
     let mut s = settings();
     s.allowed_wall_loss = 0.0;
     assert!(matches!(
         WearAccumulator::new(vec![], &tubing(), &s, grid),
-        Err(WearError::BadSetting {
-            field: "allowed_wall_loss",
-            ..
-        })
+        Err(WearError::Invalid(e)) if e.field.as_deref() == Some("wear.allowed_wall_loss")
     ));
     let mut s = settings();
     s.tubing_wear_factor = -1e-14;

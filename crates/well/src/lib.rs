@@ -11,6 +11,9 @@
 //! - [`units`]: quantity strings with units, to SI.
 //! - [`trajectory`]: minimum curvature and the smooth trajectory.
 //! - [`model`]: the typed, SI well description.
+//! - [`examples`]: wells the tests share, built in code or from text.
+//! - [`validate`]: [`Well::validate`], the physical and consistency checks of a well however it
+//!   was made.
 //!
 //! # Example
 //!
@@ -41,10 +44,12 @@
 pub mod csv_input;
 pub mod defaults;
 pub mod error;
+pub mod examples;
 pub mod model;
 pub mod survey;
 pub mod trajectory;
 pub mod units;
+pub mod validate;
 
 pub use error::InputError;
 pub use model::*;
