@@ -1,1 +1,376 @@
 //! Files and output folders written whole or not at all.
+//!
+//! Three shapes, all on the same idea (build beside the target, in the same folder so on the
+//! same file system, then rename: a rename is atomic, so a reader, an error or a kill sees the
+//! old state or the new one, never a part):
+//!
+//! - [`write_file`] / [`write_file_with`]: one file. The bytes go to a temporary file next to
+//!   the target (made by `tempfile`, which picks a fresh name and deletes it again if anything
+//!   fails), are synced to disk, and the temporary file is renamed over the target.
+//! - [`OutputDir`]: the files of one command's `--out` folder, staged in a hidden folder
+//!   inside it and moved into place only by [`OutputDir::commit`]; dropped without a commit,
+//!   it leaves nothing.
+//! - [`StagedDir`]: a whole folder (a batch run's), built under a staging folder and renamed
+//!   into place by [`StagedDir::commit`], replacing an older one.
+//!
+//! ```
+//! use rodwear_output::atomic::{write_file, OutputDir};
+//! let tmp = tempfile::tempdir().unwrap();
+//! write_file(&tmp.path().join("table.csv"), "a,b\n1,2\n").unwrap();
+//!
+//! let mut out = OutputDir::new(&tmp.path().join("out")).unwrap();
+//! out.write("summary.json", "{}").unwrap();
+//! let written = out.commit().unwrap();
+//! assert_eq!(written, vec![tmp.path().join("out/summary.json")]);
+//! ```
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// A file or folder could not be written (or moved into place).
+#[derive(Debug, thiserror::Error)]
+#[error("cannot {action} {}: {source}", path.display())]
+pub struct AtomicError {
+    /// What was being done: "create", "write", "move into place", "remove".
+    pub action: &'static str,
+    /// The path it was done to.
+    pub path: PathBuf,
+    #[source]
+    pub source: io::Error,
+}
+
+impl AtomicError {
+    fn new(action: &'static str, path: &Path, source: io::Error) -> Self {
+        AtomicError {
+            action,
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+/// Write `bytes` to `path` whole or not at all. The folder of `path` must exist; an existing
+/// file at `path` is replaced. The file gets the permissions `fs::write` would give it.
+pub fn write_file(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), AtomicError> {
+    write_file_with(path, |w| w.write_all(bytes.as_ref()))
+}
+
+/// Write `path` whole or not at all with a writer (a CSV writer, a serializer): `write`
+/// gets a buffered writer on the temporary file; if it returns an error, nothing is written
+/// and `path` keeps what it held before.
+pub fn write_file_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), AtomicError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "file".into());
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        // As fs::write: 0o666 less the umask (tempfile's own default is 0o600).
+        builder.permissions(fs::Permissions::from_mode(0o666));
+    }
+    let tmp = builder
+        .tempfile_in(dir)
+        .map_err(|e| AtomicError::new("create", path, e))?;
+    let written = (|| {
+        let mut w = io::BufWriter::new(tmp.as_file());
+        write(&mut w)?;
+        w.flush()?;
+        drop(w);
+        tmp.as_file().sync_all()
+    })();
+    // On an error `tmp` is dropped here, which deletes the temporary file.
+    written.map_err(|e| AtomicError::new("write", path, e))?;
+    tmp.persist(path)
+        .map_err(|e| AtomicError::new("move into place", path, e.error))?;
+    Ok(())
+}
+
+/// The files of one output folder, staged in a hidden folder inside it
+/// (`.rodwear-staging-…`) and moved into place only when [`commit`](Self::commit) is called,
+/// so an error (or a kill) before that leaves no partial output. Dropped without a commit,
+/// the staging folder is removed.
+pub struct OutputDir {
+    out: PathBuf,
+    staging: tempfile::TempDir,
+    files: Vec<String>,
+}
+
+impl OutputDir {
+    /// Prepare staging inside `out` (created if needed).
+    pub fn new(out: &Path) -> Result<Self, AtomicError> {
+        fs::create_dir_all(out).map_err(|e| AtomicError::new("create", out, e))?;
+        let staging = tempfile::Builder::new()
+            .prefix(".rodwear-staging-")
+            .tempdir_in(out)
+            .map_err(|e| AtomicError::new("create", out, e))?;
+        Ok(OutputDir {
+            out: out.to_path_buf(),
+            staging,
+            files: Vec::new(),
+        })
+    }
+
+    /// The output folder.
+    pub fn path(&self) -> &Path {
+        &self.out
+    }
+
+    /// Stage one file (name relative to the output folder, no subfolders). Staging the same
+    /// name again replaces its contents.
+    pub fn write(&mut self, name: &str, contents: impl AsRef<[u8]>) -> Result<(), AtomicError> {
+        let staged = self.staging.path().join(name);
+        fs::write(&staged, contents).map_err(|e| AtomicError::new("write", &staged, e))?;
+        if !self.files.iter().any(|f| f == name) {
+            self.files.push(name.to_string());
+        }
+        Ok(())
+    }
+
+    /// Move every staged file into place (each replacing an older file of that name), in the
+    /// order they were staged; returns their paths.
+    pub fn commit(self) -> Result<Vec<PathBuf>, AtomicError> {
+        let mut written = Vec::with_capacity(self.files.len());
+        for name in &self.files {
+            let target = self.out.join(name);
+            fs::rename(self.staging.path().join(name), &target)
+                .map_err(|e| AtomicError::new("move into place", &target, e))?;
+            written.push(target);
+        }
+        let staging = self.staging.path().to_path_buf();
+        self.staging
+            .close()
+            .map_err(|e| AtomicError::new("remove", &staging, e))?;
+        Ok(written)
+    }
+}
+
+/// A folder built whole under a staging folder, then renamed into place by
+/// [`commit`](Self::commit). Dropped without a commit, it is removed.
+pub struct StagedDir {
+    path: PathBuf,
+    committed: bool,
+}
+
+impl StagedDir {
+    /// A new, empty folder `staging/name` (`staging` is created if needed; a leftover folder
+    /// of that name is removed first).
+    pub fn new_in(staging: &Path, name: &str) -> Result<Self, AtomicError> {
+        let path = staging.join(name);
+        if path.exists() {
+            fs::remove_dir_all(&path).map_err(|e| AtomicError::new("remove", &path, e))?;
+        }
+        fs::create_dir_all(&path).map_err(|e| AtomicError::new("create", &path, e))?;
+        Ok(StagedDir {
+            path,
+            committed: false,
+        })
+    }
+
+    /// Where to write the folder's files.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Rename the folder to `target`. An existing `target` is first moved into `trash` (a
+    /// folder on the same file system, created if needed) and deleted there, so `target` is
+    /// at every moment absent, the old folder or the new one, each whole.
+    pub fn commit(mut self, target: &Path, trash: &Path) -> Result<(), AtomicError> {
+        if target.exists() {
+            remove_dir_via(target, trash)?;
+        }
+        fs::rename(&self.path, target)
+            .map_err(|e| AtomicError::new("move into place", target, e))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for StagedDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_dir_all(&self.path);
+        }
+    }
+}
+
+/// Remove the folder `dir` at once: rename it into `trash` (created if needed, on the same
+/// file system), then delete it there. A failure to delete after the rename is ignored (the
+/// trash is emptied later), a failure to rename is an error.
+pub fn remove_dir_via(dir: &Path, trash: &Path) -> Result<(), AtomicError> {
+    fs::create_dir_all(trash).map_err(|e| AtomicError::new("create", trash, e))?;
+    let name = dir
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_else(|| "dir".into());
+    let t = trash.join(name);
+    if t.exists() {
+        let _ = fs::remove_dir_all(&t);
+    }
+    fs::rename(dir, &t).map_err(|e| AtomicError::new("remove", dir, e))?;
+    let _ = fs::remove_dir_all(&t);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn write_file_creates_and_replaces_whole() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("a.csv");
+        write_file(&p, "first\n").unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "first\n");
+        write_file(&p, b"second, longer\n").unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "second, longer\n");
+        assert_eq!(names(tmp.path()), ["a.csv"]);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn write_file_gives_the_permissions_of_fs_write() {
+        use std::os::unix::fs::PermissionsExt;
+        let tmp = tempfile::tempdir().unwrap();
+        let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+        fs::write(&a, "x").unwrap();
+        write_file(&b, "x").unwrap();
+        let mode = |p: &Path| fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&a), mode(&b));
+    }
+
+    #[test]
+    fn a_writer_error_leaves_the_old_file_and_no_temporary() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("t.csv");
+        let err = write_file_with(&p, |w| {
+            w.write_all(b"partial")?;
+            Err(io::Error::other("disk on fire"))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("disk on fire"), "{err}");
+        assert!(!p.exists());
+        assert!(names(tmp.path()).is_empty(), "{:?}", names(tmp.path()));
+
+        write_file(&p, "old").unwrap();
+        let _ = write_file_with(&p, |w| {
+            w.write_all(b"new but broken")?;
+            Err(io::Error::other("no"))
+        })
+        .unwrap_err();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "old");
+        assert_eq!(names(tmp.path()), ["t.csv"]);
+    }
+
+    #[test]
+    fn a_missing_folder_is_an_error_naming_the_file() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("no/such/folder/x.csv");
+        let err = write_file(&p, "x").unwrap_err();
+        assert_eq!(err.path, p);
+        assert!(!p.exists());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_read_only_folder_leaves_nothing() {
+        use std::os::unix::fs::PermissionsExt;
+        let tmp = tempfile::tempdir().unwrap();
+        let ro = tmp.path().join("ro");
+        fs::create_dir(&ro).unwrap();
+        fs::write(ro.join("keep.csv"), "old").unwrap();
+        fs::set_permissions(&ro, fs::Permissions::from_mode(0o555)).unwrap();
+        // Root ignores permissions: then there is nothing to test.
+        let probe = ro.join(".probe");
+        if fs::write(&probe, "").is_ok() {
+            let _ = fs::remove_file(&probe);
+            fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
+            return;
+        }
+        let err = write_file(&ro.join("keep.csv"), "new").unwrap_err();
+        assert_eq!(err.action, "create");
+        assert!(OutputDir::new(&ro).is_err());
+        let listed = names(&ro);
+        fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
+        assert_eq!(listed, ["keep.csv"]);
+        assert_eq!(fs::read_to_string(ro.join("keep.csv")).unwrap(), "old");
+    }
+
+    #[test]
+    fn output_dir_dropped_without_commit_leaves_nothing() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        {
+            let mut d = OutputDir::new(&out).unwrap();
+            d.write("nodes.csv", "x").unwrap();
+            d.write("summary.json", "{}").unwrap();
+        }
+        assert!(names(&out).is_empty(), "{:?}", names(&out));
+    }
+
+    #[test]
+    fn output_dir_commit_moves_every_file_and_removes_staging() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        fs::create_dir(&out).unwrap();
+        fs::write(out.join("nodes.csv"), "old").unwrap();
+        fs::write(out.join("other.txt"), "kept").unwrap();
+        let mut d = OutputDir::new(&out).unwrap();
+        d.write("nodes.csv", "first").unwrap();
+        d.write("nodes.csv", "new").unwrap();
+        d.write("b.json", "{}").unwrap();
+        // Nothing visible before the commit.
+        assert_eq!(fs::read_to_string(out.join("nodes.csv")).unwrap(), "old");
+        let written = d.commit().unwrap();
+        assert_eq!(written, [out.join("nodes.csv"), out.join("b.json")]);
+        assert_eq!(names(&out), ["b.json", "nodes.csv", "other.txt"]);
+        assert_eq!(fs::read_to_string(out.join("nodes.csv")).unwrap(), "new");
+    }
+
+    #[test]
+    fn staged_dir_replaces_the_old_folder_whole() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (staging, trash) = (tmp.path().join(".staging"), tmp.path().join(".trash"));
+        let target = tmp.path().join("runs/r1");
+        fs::create_dir_all(&target).unwrap();
+        fs::write(target.join("stale.csv"), "old").unwrap();
+        let s = StagedDir::new_in(&staging, "r1").unwrap();
+        fs::write(s.path().join("run.json"), "{}").unwrap();
+        s.commit(&target, &trash).unwrap();
+        assert_eq!(names(&target), ["run.json"]);
+        assert!(names(&staging).is_empty());
+        assert!(names(&trash).is_empty());
+    }
+
+    #[test]
+    fn staged_dir_dropped_without_commit_is_removed() {
+        let tmp = tempfile::tempdir().unwrap();
+        let staging = tmp.path().join(".staging");
+        {
+            let s = StagedDir::new_in(&staging, "r1").unwrap();
+            fs::write(s.path().join("half.csv"), "x").unwrap();
+        }
+        assert!(names(&staging).is_empty());
+    }
+}
