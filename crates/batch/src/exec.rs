@@ -32,6 +32,8 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use rodwear_output::atomic::{remove_dir_via, write_file, AtomicError, StagedDir};
+
 use crate::hash::Sha256;
 use crate::manifest::{Manifest, RunSpec, Shard};
 use crate::progress::Observer;
@@ -230,7 +232,7 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
         let final_dir = dirs.runs.join(&spec.id);
         if final_dir.exists() {
             // Stale: other inputs, or incomplete. runs/ keeps exactly the ok runs.
-            let _ = discard(&final_dir, dirs.trash, &spec.id);
+            let _ = remove_dir_via(&final_dir, dirs.trash);
         }
         RunRecord {
             index: spec.index,
@@ -262,17 +264,12 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
             }
         }
     }
-    let stage = dirs.staging.join(&spec.id);
     let result = (|| {
-        if stage.exists() {
-            fs::remove_dir_all(&stage).map_err(|e| RunError::Output(e.to_string()))?;
-        }
-        fs::create_dir_all(&stage)
-            .map_err(|e| RunError::Output(format!("{}: {e}", stage.display())))?;
+        let stage = StagedDir::new_in(dirs.staging, &spec.id).map_err(output_error)?;
         let inputs = prepared.inputs;
         let t_run = Instant::now();
         let metrics = match catch_unwind(AssertUnwindSafe(|| {
-            runner.execute(spec, prepared.payload, &stage)
+            runner.execute(spec, prepared.payload, stage.path())
         })) {
             Ok(r) => r?,
             Err(panic) => return Err(RunError::Panic(panic_message(&panic))),
@@ -281,8 +278,11 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
         if let Err(column) = metrics.check_finite_or_infinite() {
             return Err(RunError::Simulation(format!("{column} is NaN")));
         }
-        seal(&stage, spec, &hash, &inputs, &metrics, wall)?;
-        install(&stage, &final_dir, dirs.trash, &spec.id)?;
+        seal(stage.path(), spec, &hash, &inputs, &metrics, wall)?;
+        // Dropped on an error above, the staged folder is removed.
+        stage
+            .commit(&final_dir, dirs.trash)
+            .map_err(output_error)?;
         Ok((metrics, wall))
     })();
     match result {
@@ -294,11 +294,12 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
             error: None,
             wall_time_s: wall,
         },
-        Err(e) => {
-            let _ = fs::remove_dir_all(&stage);
-            failed(e, t0)
-        }
+        Err(e) => failed(e, t0),
     }
+}
+
+fn output_error(e: AtomicError) -> RunError {
+    RunError::Output(e.to_string())
 }
 
 /// Write inputs.txt and, last, run.json into the staged folder.
@@ -329,32 +330,9 @@ fn seal(
         files,
     };
     let json = serde_json::to_vec_pretty(&marker).map_err(|e| RunError::Output(e.to_string()))?;
-    let f = stage.join(MARKER);
-    fs::write(&f, json).map_err(out_err)?;
-    // The marker's bytes reach the disk before the rename makes the folder visible.
-    fs::File::open(&f)
-        .and_then(|f| f.sync_all())
-        .map_err(out_err)
-}
-
-/// Move the staged folder to `runs/<id>`, replacing an old one.
-fn install(stage: &Path, final_dir: &Path, trash: &Path, id: &str) -> Result<(), RunError> {
-    if final_dir.exists() {
-        discard(final_dir, trash, id)?;
-    }
-    fs::rename(stage, final_dir)
-        .map_err(|e| RunError::Output(format!("{}: {e}", final_dir.display())))
-}
-
-/// Remove a run folder: rename it away first (atomic), then delete.
-fn discard(dir: &Path, trash: &Path, id: &str) -> Result<(), RunError> {
-    let t = trash.join(id);
-    if t.exists() {
-        let _ = fs::remove_dir_all(&t);
-    }
-    fs::rename(dir, &t).map_err(|e| RunError::Output(format!("{}: {e}", dir.display())))?;
-    let _ = fs::remove_dir_all(&t);
-    Ok(())
+    // Written whole and synced, so its bytes reach the disk before the folder's rename makes
+    // it visible.
+    write_file(&stage.join(MARKER), json).map_err(output_error)
 }
 
 fn list_files(root: &Path, dir: &Path, out: &mut Vec<MarkerFile>) -> std::io::Result<()> {

@@ -1,135 +1,46 @@
-//! SHA-256 (FIPS 180-4), used to fingerprint a run's resolved inputs and a manifest.
+//! SHA-256 fingerprints of a run's resolved inputs and of a manifest.
 //!
 //! A fingerprint decides whether a finished run can be reused on a re-run, so it must be stable
 //! across platforms, thread counts and program runs: Rust's `DefaultHasher` is not (it is
-//! randomly seeded), hence this small, dependency-free implementation, checked against the
-//! FIPS 180-4 example vectors in the tests.
+//! randomly seeded). The digest is the `sha2` crate's SHA-256 (maintained, audited, and
+//! faster than the hand-written one it replaced); this module only fixes how fields are fed
+//! to it ([`Sha256::field`]) and how the digest is written (64 lowercase hex digits), which is
+//! what the fingerprints stored in `run.json` and `batch.json` depend on.
 
-const K: [u32; 64] = [
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2,
-];
-
-const H0: [u32; 8] = [
-    0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19,
-];
+use sha2::Digest;
 
 /// Incremental SHA-256.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 pub struct Sha256 {
-    state: [u32; 8],
-    buffer: [u8; 64],
-    buffered: usize,
-    length_bytes: u64,
-}
-
-impl Default for Sha256 {
-    fn default() -> Self {
-        Self::new()
-    }
+    inner: sha2::Sha256,
 }
 
 impl Sha256 {
     pub fn new() -> Self {
-        Sha256 {
-            state: H0,
-            buffer: [0; 64],
-            buffered: 0,
-            length_bytes: 0,
-        }
+        Sha256::default()
     }
 
     /// Feed bytes.
-    pub fn update(&mut self, mut data: &[u8]) {
-        self.length_bytes = self.length_bytes.wrapping_add(data.len() as u64);
-        if self.buffered > 0 {
-            let take = (64 - self.buffered).min(data.len());
-            self.buffer[self.buffered..self.buffered + take].copy_from_slice(&data[..take]);
-            self.buffered += take;
-            data = &data[take..];
-            if self.buffered == 64 {
-                let block = self.buffer;
-                self.compress(&block);
-                self.buffered = 0;
-            }
-        }
-        while data.len() >= 64 {
-            let mut block = [0u8; 64];
-            block.copy_from_slice(&data[..64]);
-            self.compress(&block);
-            data = &data[64..];
-        }
-        if !data.is_empty() {
-            self.buffer[..data.len()].copy_from_slice(data);
-            self.buffered = data.len();
-        }
+    pub fn update(&mut self, data: &[u8]) {
+        self.inner.update(data);
     }
 
-    /// Feed a string field followed by a separator, so that ("ab","c") and ("a","bc") differ.
+    /// Feed a string field, prefixed by its length (8 bytes, little-endian), so that
+    /// ("ab","c") and ("a","bc") differ.
     pub fn field(&mut self, s: &str) {
         self.update(&(s.len() as u64).to_le_bytes());
         self.update(s.as_bytes());
     }
 
     /// The digest as 64 lowercase hex digits.
-    pub fn hex(mut self) -> String {
-        let bit_length = self.length_bytes.wrapping_mul(8);
-        let mut pad = vec![0x80u8];
-        let after = (self.buffered + 1) % 64;
-        let zeros = if after <= 56 { 56 - after } else { 120 - after };
-        pad.resize(1 + zeros, 0);
-        pad.extend_from_slice(&bit_length.to_be_bytes());
-        // `update` would add the padding to the length; compress the padding directly.
-        let saved = self.length_bytes;
-        self.update(&pad);
-        self.length_bytes = saved;
-        debug_assert_eq!(self.buffered, 0);
-        self.state.iter().map(|w| format!("{w:08x}")).collect()
-    }
-
-    fn compress(&mut self, block: &[u8; 64]) {
-        let mut w = [0u32; 64];
-        for (i, chunk) in block.chunks_exact(4).enumerate() {
-            w[i] = u32::from_be_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]);
+    pub fn hex(self) -> String {
+        use std::fmt::Write;
+        let digest = self.inner.finalize();
+        let mut out = String::with_capacity(64);
+        for b in digest {
+            let _ = write!(out, "{b:02x}");
         }
-        for i in 16..64 {
-            let s0 = w[i - 15].rotate_right(7) ^ w[i - 15].rotate_right(18) ^ (w[i - 15] >> 3);
-            let s1 = w[i - 2].rotate_right(17) ^ w[i - 2].rotate_right(19) ^ (w[i - 2] >> 10);
-            w[i] = w[i - 16]
-                .wrapping_add(s0)
-                .wrapping_add(w[i - 7])
-                .wrapping_add(s1);
-        }
-        let [mut a, mut b, mut c, mut d, mut e, mut f, mut g, mut h] = self.state;
-        for i in 0..64 {
-            let s1 = e.rotate_right(6) ^ e.rotate_right(11) ^ e.rotate_right(25);
-            let ch = (e & f) ^ (!e & g);
-            let t1 = h
-                .wrapping_add(s1)
-                .wrapping_add(ch)
-                .wrapping_add(K[i])
-                .wrapping_add(w[i]);
-            let s0 = a.rotate_right(2) ^ a.rotate_right(13) ^ a.rotate_right(22);
-            let maj = (a & b) ^ (a & c) ^ (b & c);
-            let t2 = s0.wrapping_add(maj);
-            h = g;
-            g = f;
-            f = e;
-            e = d.wrapping_add(t1);
-            d = c;
-            c = b;
-            b = a;
-            a = t1.wrapping_add(t2);
-        }
-        for (s, v) in self.state.iter_mut().zip([a, b, c, d, e, f, g, h]) {
-            *s = s.wrapping_add(v);
-        }
+        out
     }
 }
 
@@ -175,5 +86,24 @@ mod tests {
             h.update(&data[split..]);
             assert_eq!(h.hex(), sha256_hex(&data), "split at {split}");
         }
+    }
+
+    /// Fields are length-prefixed: the digest of two fields is that of the bytes
+    /// `len(a) as u64 LE ‖ a ‖ len(b) as u64 LE ‖ b` (what the stored fingerprints hash).
+    #[test]
+    fn fields_are_length_prefixed() {
+        let mut h = Sha256::new();
+        h.field("ab");
+        h.field("c");
+        let mut bytes = Vec::new();
+        bytes.extend_from_slice(&2u64.to_le_bytes());
+        bytes.extend_from_slice(b"ab");
+        bytes.extend_from_slice(&1u64.to_le_bytes());
+        bytes.extend_from_slice(b"c");
+        assert_eq!(h.hex(), sha256_hex(&bytes));
+        let mut other = Sha256::new();
+        other.field("a");
+        other.field("bc");
+        assert_ne!(other.hex(), sha256_hex(&bytes));
     }
 }

@@ -1,16 +1,17 @@
 //! Progress while a batch runs, and the summary table at the end.
 //!
-//! [`StderrProgress`] prints one line per finished run (`[  12/120] ok  <id>  3.2 s | 11 ok,
+//! [`StderrProgress`] reports on `rodwear_output`'s [`Progress`]: when stderr is not a
+//! terminal it prints one line per finished run (`[  12/120] ok  <id> (3.2 s) | 11 ok,
 //! 1 failed, 0 skipped | ETA 5 min`) so a log file (Slurm, Kubernetes) can be followed with
-//! `tail -f`; on a terminal the line is rewritten in place and only failures stay on screen.
-//! The ETA is the elapsed time per computed run (reused runs cost nothing) times the runs
-//! left; with N workers it already includes the parallel speed-up.
+//! `tail -f`; on a terminal it draws a bar with the ETA, and only failures (and the last
+//! line) stay on screen. The ETA is the elapsed time per computed run (reused runs cost
+//! nothing) times the runs left; with N workers it already includes the parallel speed-up.
 
-use std::io::{IsTerminal, Write};
-use std::sync::Mutex;
-use std::time::Instant;
+use rodwear_output::progress::{Outcome, Progress};
 
 use crate::table::{fmt_num, RunRecord, RunStatus};
+
+pub use rodwear_output::progress::human_duration;
 
 /// Notified as a batch goes. Called from worker threads.
 pub trait Observer: Sync {
@@ -28,20 +29,10 @@ pub trait Observer: Sync {
 pub struct Quiet;
 impl Observer for Quiet {}
 
-#[derive(Default)]
-struct State {
-    to_run: usize,
-    done: usize,
-    ok: usize,
-    failed: usize,
-    skipped: usize,
-    started: Option<Instant>,
-}
-
-/// Progress on stderr.
+/// Progress on stderr (or on any [`Progress`]).
 pub struct StderrProgress {
-    state: Mutex<State>,
-    tty: bool,
+    progress: Progress,
+    counts: std::sync::Mutex<(usize, usize, usize)>,
 }
 
 impl Default for StderrProgress {
@@ -51,26 +42,17 @@ impl Default for StderrProgress {
 }
 
 impl StderrProgress {
+    /// A bar on a terminal, plain lines otherwise.
     pub fn new() -> Self {
-        StderrProgress {
-            state: Mutex::new(State::default()),
-            tty: std::io::stderr().is_terminal(),
-        }
+        Self::with(Progress::stderr(0))
     }
-}
 
-/// `42 s`, `5 min 12 s`, `3 h 05 min`.
-pub fn human_duration(s: f64) -> String {
-    if !s.is_finite() || s < 0.0 {
-        return "?".into();
-    }
-    let t = s.round() as u64;
-    if s < 60.0 {
-        format!("{s:.1} s")
-    } else if t < 3600 {
-        format!("{} min {:02} s", t / 60, t % 60)
-    } else {
-        format!("{} h {:02} min", t / 3600, (t % 3600) / 60)
+    /// Report on `progress` (e.g. [`Progress::lines`] into a log).
+    pub fn with(progress: Progress) -> Self {
+        StderrProgress {
+            progress,
+            counts: std::sync::Mutex::new((0, 0, 0)),
+        }
     }
 }
 
@@ -104,48 +86,42 @@ pub fn progress_line(
 
 impl Observer for StderrProgress {
     fn started(&self, total: usize, to_run: usize, jobs: usize) {
-        if let Ok(mut s) = self.state.lock() {
-            s.to_run = to_run;
-            s.started = Some(Instant::now());
-        }
+        self.progress.start(to_run as u64);
         let part = if to_run == total {
             String::new()
         } else {
             format!(" (this shard's part of {total})")
         };
-        eprintln!("batch: {to_run} runs{part} on {jobs} worker(s)");
+        self.progress
+            .println(&format!("batch: {to_run} runs{part} on {jobs} worker(s)"));
     }
 
     fn finished(&self, record: &RunRecord) {
-        let Ok(mut s) = self.state.lock() else {
+        // The counts and the line are made under one lock, so lines come out in order.
+        let Ok(mut counts) = self.counts.lock() else {
             return;
         };
-        s.done += 1;
-        match record.status {
-            RunStatus::Ok => s.ok += 1,
-            RunStatus::Failed => s.failed += 1,
-            RunStatus::Skipped => s.skipped += 1,
-        }
-        let computed = s.ok + s.failed;
-        let left = s.to_run - s.done;
-        let eta = match (s.started, computed) {
-            (Some(t), c) if c > 0 => Some(t.elapsed().as_secs_f64() / c as f64 * left as f64),
-            _ => None,
-        };
-        let line = progress_line(record, s.done, s.to_run, (s.ok, s.failed, s.skipped), eta);
-        let mut err = std::io::stderr().lock();
-        if self.tty {
-            // Rewrite the line in place; keep failures on screen.
-            let _ = write!(err, "\r\x1b[2K");
-            if record.status == RunStatus::Failed || s.done == s.to_run {
-                let _ = writeln!(err, "{line}");
-            } else {
-                let _ = write!(err, "{line}");
+        let (ok, failed, skipped) = &mut *counts;
+        let outcome = match record.status {
+            RunStatus::Ok => {
+                *ok += 1;
+                Outcome::Done
             }
-        } else {
-            let _ = writeln!(err, "{line}");
-        }
-        let _ = err.flush();
+            RunStatus::Failed => {
+                *failed += 1;
+                Outcome::Failed
+            }
+            RunStatus::Skipped => {
+                *skipped += 1;
+                Outcome::Reused
+            }
+        };
+        let counts = (*ok, *failed, *skipped);
+        self.progress.item_done(outcome, |t| {
+            // On a terminal the bar shows a live ETA itself.
+            let eta = if t.terminal { None } else { t.eta_s };
+            progress_line(record, t.done as usize, t.total as usize, counts, eta)
+        });
     }
 }
 
@@ -289,6 +265,42 @@ mod tests {
         let l = progress_line(&rec(1, 0.0, RunStatus::Failed), 2, 2, (1, 1, 0), Some(0.0));
         assert!(l.ends_with("| done\n    boom at node 3"), "{l}");
         assert_eq!(human_duration(7300.0), "2 h 01 min");
+    }
+
+    #[derive(Clone, Default)]
+    struct Log(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
+    impl std::io::Write for Log {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// Not on a terminal: the header, then one line per finished run with the counts and
+    /// an ETA, `done` on the last, a failure's error on the next line.
+    #[test]
+    fn plain_progress_lines() {
+        let log = Log::default();
+        let p = StderrProgress::with(Progress::lines(0, log.clone()));
+        p.started(10, 3, 2);
+        p.finished(&rec(0, 2.0, RunStatus::Skipped));
+        p.finished(&rec(1, 2.0, RunStatus::Ok));
+        p.finished(&rec(2, 0.0, RunStatus::Failed));
+        let text = String::from_utf8(log.0.lock().unwrap().clone()).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 5, "{text}");
+        assert_eq!(lines[0], "batch: 3 runs (this shard's part of 10) on 2 worker(s)");
+        // No run computed yet: no ETA.
+        assert_eq!(lines[1], "[1/3] skipped w0 (1.5 s) | 0 ok, 0 failed, 1 skipped");
+        assert!(
+            lines[2].starts_with("[2/3] ok      w1 (1.5 s) | 1 ok, 0 failed, 1 skipped | ETA "),
+            "{text}"
+        );
+        assert_eq!(lines[3], "[3/3] failed  w2 (1.5 s) | 1 ok, 1 failed, 1 skipped | done");
+        assert_eq!(lines[4], "    boom at node 3");
     }
 
     #[test]
