@@ -1,6 +1,6 @@
 //! rodwear as an FMI 2.0 Co-Simulation FMU.
 //!
-//! The shared library (`librodwear.so`, packaged as `binaries/linux64/rodwear.so` by
+//! The shared library (`librodwear_fmu.so`, packaged as `binaries/linux64/rodwear.so` by
 //! `scripts/build-fmu`) exports the whole FMI 2.0 Co-Simulation C API ([`api`]). What it
 //! simulates is the coupled longitudinal + transverse + wear model of a well (the
 //! `rodwear-sim` crate) behind the small [`model::CoSimModel`] trait, stepped with the master's

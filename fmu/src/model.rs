@@ -19,15 +19,10 @@ pub struct ModelConfig {
     pub use_internal_unit: bool,
 }
 
-/// How the polished rod moves during one model step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Drive {
-    /// The well's own pumping-unit model.
-    Internal,
-    /// The polished rod reaches `position_m` (m, positive down from the top of the stroke) at
-    /// the end of the step, moving at constant speed through the step.
-    PolishedRod { position_m: f64 },
-}
+/// How the polished rod moves during one model step: the simulation's own type
+/// (`Internal`: the well's pumping unit; `PolishedRod { position_m }`: reached at the end of
+/// the step, m, positive down from the top of the stroke, at constant speed through it).
+pub use rodwear_sim::Drive;
 
 /// Outputs of the model at its current time.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,7 +1,7 @@
 //! The FMU's model: `rodwear_sim::Simulation`, the same coupled longitudinal + transverse +
 //! wear driver the CLI uses, behind [`CoSimModel`].
 
-use rodwear_sim::{Drive as SimDrive, SimOptions, Simulation};
+use rodwear_sim::{SimOptions, Simulation};
 use rodwear_well::{load_well, TransverseModel};
 
 use crate::model::{CoSimModel, Drive, ModelConfig, ModelError, Outputs};
@@ -36,10 +36,6 @@ impl SimModel {
 
 impl CoSimModel for SimModel {
     fn step(&mut self, dt: f64, drive: Drive) -> Result<(), ModelError> {
-        let drive = match drive {
-            Drive::Internal => SimDrive::Internal,
-            Drive::PolishedRod { position_m } => SimDrive::PolishedRod { position_m },
-        };
         self.sim
             .step(dt, drive)
             .map_err(|e| ModelError::Simulation(e.to_string()))

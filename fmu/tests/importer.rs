@@ -142,7 +142,7 @@ fn library_path() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     let deps = exe.parent().unwrap();
     let name = format!(
-        "{}rodwear{}",
+        "{}rodwear_fmu{}",
         std::env::consts::DLL_PREFIX,
         std::env::consts::DLL_SUFFIX
     );
@@ -195,7 +195,7 @@ fn load() -> Fmi {
 /// Value references, read from the XML the library's own crate writes (so the test follows
 /// the table rather than copying numbers).
 fn vr(name: &str) -> c_uint {
-    let xml = rodwear::model_description_xml();
+    let xml = rodwear_fmu::model_description_xml();
     let needle = format!("name=\"{name}\" valueReference=\"");
     let start = xml
         .find(&needle)
@@ -344,7 +344,7 @@ fn same_bits(a: &[[f64; 4]], b: &[[f64; 4]]) -> bool {
 }
 
 fn guid() -> String {
-    rodwear::guid()
+    rodwear_fmu::guid()
 }
 
 #[test]
@@ -379,7 +379,9 @@ fn lifecycle_parameters_steps_and_outputs() {
     let length = rodwear_well::load_well(&well).unwrap().rod_string_length();
     let bin = inst.real("contact_bin_length");
     let n_bins = (1..)
-        .take_while(|i| rodwear::model_description_xml().contains(&format!("contact_force[{i}]")))
+        .take_while(|i| {
+            rodwear_fmu::model_description_xml().contains(&format!("contact_force[{i}]"))
+        })
         .count();
     assert_eq!(n_bins, 20);
     assert!(

@@ -280,9 +280,7 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
         }
         seal(stage.path(), spec, &hash, &inputs, &metrics, wall)?;
         // Dropped on an error above, the staged folder is removed.
-        stage
-            .commit(&final_dir, dirs.trash)
-            .map_err(output_error)?;
+        stage.commit(&final_dir, dirs.trash).map_err(output_error)?;
         Ok((metrics, wall))
     })();
     match result {

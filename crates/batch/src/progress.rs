@@ -292,14 +292,23 @@ mod tests {
         let text = String::from_utf8(log.0.lock().unwrap().clone()).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 5, "{text}");
-        assert_eq!(lines[0], "batch: 3 runs (this shard's part of 10) on 2 worker(s)");
+        assert_eq!(
+            lines[0],
+            "batch: 3 runs (this shard's part of 10) on 2 worker(s)"
+        );
         // No run computed yet: no ETA.
-        assert_eq!(lines[1], "[1/3] skipped w0 (1.5 s) | 0 ok, 0 failed, 1 skipped");
+        assert_eq!(
+            lines[1],
+            "[1/3] skipped w0 (1.5 s) | 0 ok, 0 failed, 1 skipped"
+        );
         assert!(
             lines[2].starts_with("[2/3] ok      w1 (1.5 s) | 1 ok, 0 failed, 1 skipped | ETA "),
             "{text}"
         );
-        assert_eq!(lines[3], "[3/3] failed  w2 (1.5 s) | 1 ok, 1 failed, 1 skipped | done");
+        assert_eq!(
+            lines[3],
+            "[3/3] failed  w2 (1.5 s) | 1 ok, 1 failed, 1 skipped | done"
+        );
         assert_eq!(lines[4], "    boom at node 3");
     }
 

@@ -27,9 +27,10 @@ fn known_sha256_vector() {
 /// version changes every run's fingerprint on purpose: then this value changes too.)
 #[test]
 fn an_existing_runs_fingerprint_is_unchanged() {
-    let inputs =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/paper-example-inputs.txt"))
-            .unwrap();
+    let inputs = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/paper-example-inputs.txt"),
+    )
+    .unwrap();
     let manifest = Manifest::load(&repo().join("batches/field.csv")).unwrap();
     let pe = &manifest.runs[0];
     assert_eq!(pe.id, "pe");
@@ -44,8 +45,7 @@ fn an_existing_runs_fingerprint_is_unchanged() {
 fn an_existing_manifests_fingerprint_is_unchanged() {
     let manifest = Manifest::load(&repo().join("batches/field.csv")).unwrap();
     assert_eq!(
-        manifest.fingerprint,
-        "d3915f90b7f6ae3978552922f9495c821116f2251ac503d58eab08425a334295",
+        manifest.fingerprint, "d3915f90b7f6ae3978552922f9495c821116f2251ac503d58eab08425a334295",
         "batches/field.csv or the manifest fingerprint changed"
     );
 }

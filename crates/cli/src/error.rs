@@ -29,3 +29,9 @@ impl From<std::io::Error> for CliError {
         CliError::Failed(e.to_string())
     }
 }
+
+impl From<rodwear_output::atomic::AtomicError> for CliError {
+    fn from(e: rodwear_output::atomic::AtomicError) -> Self {
+        CliError::Failed(e.to_string())
+    }
+}

@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let xml = rodwear::model_description_xml();
+    let xml = rodwear_fmu::model_description_xml();
     match std::env::args_os().nth(1) {
         Some(path) => match std::fs::write(&path, xml) {
             Ok(()) => ExitCode::SUCCESS,
