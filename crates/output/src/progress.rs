@@ -113,6 +113,9 @@ pub struct Progress {
     every: f64,
 }
 
+/// How often the bar redraws (its ETA counts down between items).
+const TICK: Duration = Duration::from_millis(250);
+
 /// Bar positions per unit of fraction.
 const FRACTION_STEPS: u64 = 1000;
 
@@ -166,7 +169,10 @@ impl Progress {
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .with_key("eta_left", eta);
         let bar = ProgressBar::with_draw_target(Some(total), target).with_style(style);
-        bar.enable_steady_tick(Duration::from_millis(250));
+        if total > 0 {
+            // Otherwise from `start`: a bar of 0 items would show 100 % until then.
+            bar.enable_steady_tick(TICK);
+        }
         Progress {
             bar: Some(bar),
             sink: None,
@@ -205,6 +211,7 @@ impl Progress {
             bar.set_message("");
             bar.set_length(total);
             bar.reset();
+            bar.enable_steady_tick(TICK);
         }
     }
 
