@@ -336,6 +336,15 @@ impl Drop for Progress {
     }
 }
 
+/// Write `text` to stderr as is, ignoring failures: unlike `eprint!`, which panics when
+/// stderr cannot be written (`2>/dev/full`). For messages around the progress (a summary,
+/// "wrote …") that must not fail the work.
+pub fn eprint_lossy(text: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_all(text.as_bytes());
+    let _ = err.flush();
+}
+
 /// A lock that a panic elsewhere does not make unusable (progress is best effort).
 fn lock<T: ?Sized>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
