@@ -26,7 +26,4 @@ pub enum SimError {
     /// The wear model could not be set up.
     #[error("wear model: {0}")]
     Wear(#[from] WearError),
-    /// A stage this build does not have yet.
-    #[error("{0} is not available in this build")]
-    Unavailable(&'static str),
 }

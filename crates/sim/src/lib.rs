@@ -55,19 +55,23 @@
 //! rodwear-transverse ([`rodwear_transverse::TransverseSolver`]), the loop and its observers
 //! live here.
 
-mod driver;
+mod compare;
 mod error;
+mod record;
 mod result;
+mod run;
+mod setup;
+mod simulation;
 
-pub use driver::{
-    compare, geometry_table, run, run_with, AxialCycle, Drive, Outputs, PeriodicCriterion,
-    Progress, SimOptions, Simulation,
-};
+pub use compare::compare;
 pub use error::SimError;
 pub use result::{
     ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, PeriodicState, RunResult,
     SideLoad, Stroke,
 };
+pub use run::{run, run_with, simulate, AxialCycle};
+pub use setup::{geometry_table, PeriodicCriterion, Progress, SimOptions};
+pub use simulation::{Drive, Outputs, Simulation};
 
 pub use rodwear_transverse::stats::{
     CycleTable, MonitorSeries, MonitorTable, NodeStats, Snapshot, SnapshotTable,

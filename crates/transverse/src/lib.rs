@@ -140,6 +140,7 @@ pub mod axial;
 pub mod error;
 pub mod geometry;
 pub mod mesh;
+pub mod observer;
 pub mod solver;
 pub mod stats;
 
@@ -147,4 +148,5 @@ pub use axial::NodalAxial;
 pub use error::TransverseError;
 pub use geometry::{GeometrySample, GeometryTable};
 pub use mesh::{Mesh, TransverseNode, GRAVITY};
-pub use solver::{StepFrame, TransverseParams, TransverseSolver};
+pub use observer::{StepFrame, StepObserver};
+pub use solver::{TransverseParams, TransverseSolver};

@@ -11,7 +11,7 @@ use rodwear_well::ContactBody;
 use std::f64::consts::TAU;
 
 use crate::mesh::Mesh;
-use crate::solver::StepFrame;
+use crate::observer::{StepFrame, StepObserver};
 
 /// Per-node statistics over the window.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -84,37 +84,6 @@ impl NodeStatsRecorder {
         }
     }
 
-    pub fn observe(&mut self, frame: &StepFrame<'_>) {
-        if !in_window(frame.time, self.t_start, self.t_end) {
-            return;
-        }
-        let dt = frame.dt;
-        self.duration += dt;
-        let rel = frame.time - self.t_start;
-        for i in 0..self.sum_force.len() {
-            let f = frame.force_per_length[i];
-            self.sum_force[i] += f * dt;
-            if f > self.max_force[i] {
-                self.max_force[i] = f;
-                self.time_max[i] = rel;
-            }
-            if frame.in_contact[i] {
-                self.contact_time[i] += dt;
-            }
-            self.work[i] += f * self.trib[i] * frame.axial_velocity[i].abs() * dt;
-            if f > 0.0 {
-                let (sin, cos) = frame.angle_from_high_side[i].sin_cos();
-                self.angle_cos[i] += f * dt * cos;
-                self.angle_sin[i] += f * dt * sin;
-            }
-            let d = frame.distance_from_axis[i];
-            self.sum_distance[i] += d * dt;
-            if d > self.max_distance[i] {
-                self.max_distance[i] = d;
-            }
-        }
-    }
-
     /// Window length actually observed, s.
     pub fn duration(&self) -> f64 {
         self.duration
@@ -146,6 +115,39 @@ impl NodeStatsRecorder {
                     .then(|| self.angle_sin[i].atan2(self.angle_cos[i]).rem_euclid(TAU)),
             })
             .collect()
+    }
+}
+
+impl StepObserver for NodeStatsRecorder {
+    fn observe(&mut self, frame: &StepFrame<'_>) {
+        if !in_window(frame.time, self.t_start, self.t_end) {
+            return;
+        }
+        let dt = frame.dt;
+        self.duration += dt;
+        let rel = frame.time - self.t_start;
+        for i in 0..self.sum_force.len() {
+            let f = frame.force_per_length[i];
+            self.sum_force[i] += f * dt;
+            if f > self.max_force[i] {
+                self.max_force[i] = f;
+                self.time_max[i] = rel;
+            }
+            if frame.in_contact[i] {
+                self.contact_time[i] += dt;
+            }
+            self.work[i] += f * self.trib[i] * frame.axial_velocity[i].abs() * dt;
+            if f > 0.0 {
+                let (sin, cos) = frame.angle_from_high_side[i].sin_cos();
+                self.angle_cos[i] += f * dt * cos;
+                self.angle_sin[i] += f * dt * sin;
+            }
+            let d = frame.distance_from_axis[i];
+            self.sum_distance[i] += d * dt;
+            if d > self.max_distance[i] {
+                self.max_distance[i] = d;
+            }
+        }
     }
 }
 
@@ -187,20 +189,6 @@ impl ContactMapRecorder {
         }
     }
 
-    pub fn observe(&mut self, frame: &StepFrame<'_>) {
-        while self.next < self.samples {
-            let ts = self.t_start + self.next as f64 * self.interval;
-            if frame.time + 1e-9 * (1.0 + ts.abs()) < ts {
-                break;
-            }
-            self.force
-                .extend(frame.force_per_length.iter().map(|&v| v as f32));
-            self.distance
-                .extend(frame.distance_from_axis.iter().map(|&v| v as f32));
-            self.next += 1;
-        }
-    }
-
     /// Number of samples recorded.
     pub fn len(&self) -> usize {
         self.next
@@ -217,6 +205,22 @@ impl ContactMapRecorder {
     }
     pub fn interval(&self) -> f64 {
         self.interval
+    }
+}
+
+impl StepObserver for ContactMapRecorder {
+    fn observe(&mut self, frame: &StepFrame<'_>) {
+        while self.next < self.samples {
+            let ts = self.t_start + self.next as f64 * self.interval;
+            if frame.time + 1e-9 * (1.0 + ts.abs()) < ts {
+                break;
+            }
+            self.force
+                .extend(frame.force_per_length.iter().map(|&v| v as f32));
+            self.distance
+                .extend(frame.distance_from_axis.iter().map(|&v| v as f32));
+            self.next += 1;
+        }
     }
 }
 
@@ -253,7 +257,10 @@ impl SnapshotRecorder {
             snapshots: Vec::new(),
         }
     }
-    pub fn observe(&mut self, frame: &StepFrame<'_>) {
+}
+
+impl StepObserver for SnapshotRecorder {
+    fn observe(&mut self, frame: &StepFrame<'_>) {
         while let Some(&t) = self.times.get(self.snapshots.len()) {
             let abs = self.t_start + t;
             if frame.time + 1e-9 * (1.0 + abs.abs()) < abs {
@@ -326,7 +333,10 @@ impl MonitorRecorder {
             series,
         }
     }
-    pub fn observe(&mut self, frame: &StepFrame<'_>) {
+}
+
+impl StepObserver for MonitorRecorder {
+    fn observe(&mut self, frame: &StepFrame<'_>) {
         if !in_window(frame.time, self.t_start, self.t_end) {
             return;
         }
