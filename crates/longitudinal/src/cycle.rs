@@ -10,7 +10,7 @@
 use rodwear_well::{Trajectory, Well};
 
 use crate::error::LongitudinalError;
-use crate::geometry::GeometryTable;
+use crate::geometry::AxialGeometryTable;
 use crate::solver::{EnergyTerms, LongitudinalModel, ModelOptions};
 use crate::AxialSnapshot;
 
@@ -164,7 +164,7 @@ pub fn run_to_periodic(
 /// [`run_to_periodic`] with a geometry table built another way (tests, straightened wells).
 pub fn run_to_periodic_with_geometry(
     well: &Well,
-    geometry: GeometryTable,
+    geometry: AxialGeometryTable,
     opts: &CycleOptions,
 ) -> Result<PeriodicCycle, LongitudinalError> {
     let model = LongitudinalModel::with_geometry(well, geometry, &opts.model)?;

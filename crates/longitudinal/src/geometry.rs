@@ -34,16 +34,18 @@ impl LocalGeometry {
     }
 }
 
-/// The borehole sampled on a uniform MD grid from MD 0.
+/// The borehole as the axial solver reads it (TVD, unit tangent and curvature vector in NED
+/// axes), sampled on a uniform MD grid from MD 0. (The transverse model reads another table,
+/// Bishop-frame curvature and gravity components: `rodwear_transverse::GeometryTable`.)
 #[derive(Debug, Clone, PartialEq)]
-pub struct GeometryTable {
+pub struct AxialGeometryTable {
     step: f64,
     tvd: Vec<f64>,
     tangent: Vec<[f64; 3]>,
     curvature: Vec<[f64; 3]>,
 }
 
-impl GeometryTable {
+impl AxialGeometryTable {
     /// Sample `f(md)` at `0, step, 2 step, ...` up to at least `md_max`.
     pub fn from_fn(md_max: f64, step: f64, f: impl Fn(f64) -> LocalGeometry) -> Self {
         let step = if step > 0.0 { step } else { 0.5 };
@@ -57,7 +59,7 @@ impl GeometryTable {
             tangent.push(g.tangent);
             curvature.push(g.curvature);
         }
-        GeometryTable {
+        AxialGeometryTable {
             step,
             tvd,
             tangent,
@@ -93,7 +95,7 @@ impl GeometryTable {
             tangent.push([a.sin(), 0.0, a.cos()]);
             curvature.push([da * a.cos(), 0.0, -da * a.sin()]);
         }
-        GeometryTable {
+        AxialGeometryTable {
             step,
             tvd,
             tangent,

@@ -61,7 +61,7 @@ pub use cycle::{
     AxialEnvelope, CycleOptions, EnergyBalance, PeriodicCycle,
 };
 pub use error::LongitudinalError;
-pub use geometry::{GeometryTable, LocalGeometry};
+pub use geometry::{AxialGeometryTable, LocalGeometry};
 pub use motion::{polished_rod_motion, PolishedRodMotion};
 pub use pump::{PumpParams, PumpState};
 pub use rod::RodGrid;

@@ -56,7 +56,7 @@
 use rodwear_well::{InputError, Trajectory, Well};
 
 use crate::error::LongitudinalError;
-use crate::geometry::{GeometryTable, LocalGeometry};
+use crate::geometry::{AxialGeometryTable, LocalGeometry};
 use crate::motion::PolishedRodMotion;
 use crate::pump::{PumpParams, PumpState};
 use crate::rod::RodGrid;
@@ -165,11 +165,11 @@ impl Forces {
 }
 
 /// The core kernel: state and stepping of the discretised string. Knows nothing about
-/// well.toml; tests build it from a [`RodGrid`] and a [`GeometryTable`].
+/// well.toml; tests build it from a [`RodGrid`] and a [`AxialGeometryTable`].
 #[derive(Debug, Clone)]
 pub struct AxialSolver {
     grid: RodGrid,
-    geometry: GeometryTable,
+    geometry: AxialGeometryTable,
     params: SolverParams,
     u: Vec<f64>,
     u_prev: Vec<f64>,
@@ -212,7 +212,7 @@ impl AxialSolver {
     /// (its load acting on the bottom).
     pub fn new_static(
         grid: RodGrid,
-        geometry: GeometryTable,
+        geometry: AxialGeometryTable,
         params: SolverParams,
         u0: f64,
         pump: PumpState,
@@ -645,7 +645,7 @@ pub struct LongitudinalModel {
 /// Physical solver parameters and the rod grid of a well, validated.
 pub fn solver_setup(
     well: &Well,
-    geometry: &GeometryTable,
+    geometry: &AxialGeometryTable,
     motion: &PolishedRodMotion,
     opts: &ModelOptions,
 ) -> Result<(RodGrid, SolverParams), LongitudinalError> {
@@ -744,14 +744,14 @@ impl LongitudinalModel {
     ) -> Result<Self, LongitudinalError> {
         let motion = PolishedRodMotion::new(&well.unit, &well.toml_path)?;
         let md_max = well.rod_string_length() + motion.stroke() + 10.0;
-        let geometry = GeometryTable::from_trajectory(trajectory, md_max, opts.geometry_step);
+        let geometry = AxialGeometryTable::from_trajectory(trajectory, md_max, opts.geometry_step);
         Self::with_geometry(well, geometry, opts)
     }
 
     /// The model with a geometry table built some other way (tests, straightened wells).
     pub fn with_geometry(
         well: &Well,
-        geometry: GeometryTable,
+        geometry: AxialGeometryTable,
         opts: &ModelOptions,
     ) -> Result<Self, LongitudinalError> {
         let motion = PolishedRodMotion::new(&well.unit, &well.toml_path)?;

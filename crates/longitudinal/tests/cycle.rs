@@ -18,8 +18,8 @@ fn paper() -> (Well, Trajectory) {
     (well, traj)
 }
 
-fn geometry(well: &Well, traj: &Trajectory) -> GeometryTable {
-    GeometryTable::from_trajectory(traj, well.rod_string_length() + 20.0, 0.5)
+fn geometry(well: &Well, traj: &Trajectory) -> AxialGeometryTable {
+    AxialGeometryTable::from_trajectory(traj, well.rod_string_length() + 20.0, 0.5)
 }
 
 /// The paper well's periodic cycle, computed once for the tests of this file.
@@ -31,7 +31,7 @@ fn paper_cycle() -> &'static PeriodicCycle {
     })
 }
 
-fn run(well: &Well, geometry: GeometryTable) -> PeriodicCycle {
+fn run(well: &Well, geometry: AxialGeometryTable) -> PeriodicCycle {
     run_to_periodic_with_geometry(well, geometry, &CycleOptions::from_well(well)).unwrap()
 }
 
@@ -102,7 +102,7 @@ fn deviation_friction_raises_the_upstroke_load() {
     let no_friction = run(&frictionless, geometry(&well, &traj));
     let straight = run(
         &well,
-        GeometryTable::vertical(well.rod_string_length() + 20.0),
+        AxialGeometryTable::vertical(well.rod_string_length() + 20.0),
     );
     let (pd, pn, ps) = (
         deviated.peak_polished_rod_load(),

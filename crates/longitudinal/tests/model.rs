@@ -89,7 +89,13 @@ fn tapered_string_stretches_as_the_sum_of_its_tapers() {
         },
     };
     let pump = PumpState::top_of_stroke(&params.pump, 0.0);
-    let mut s = AxialSolver::new_static(grid, GeometryTable::vertical(1100.0), params, 0.0, pump);
+    let mut s = AxialSolver::new_static(
+        grid,
+        AxialGeometryTable::vertical(1100.0),
+        params,
+        0.0,
+        pump,
+    );
     let n = s.grid().len();
     s.set_state(&vec![0.0; n], &vec![0.0; n], 0.0);
     let h = 0.9 * s.stable_time_step();

@@ -8,7 +8,7 @@ mod common;
 
 use common::*;
 use rodwear_longitudinal::{
-    AxialSolver, GeometryTable, PumpParams, PumpState, RodGrid, SolverParams,
+    AxialGeometryTable, AxialSolver, PumpParams, PumpState, RodGrid, SolverParams,
 };
 use std::f64::consts::PI;
 
@@ -141,7 +141,13 @@ fn static_stretch_under_an_end_load() {
         },
     };
     let pump = PumpState::top_of_stroke(&params.pump, 0.0);
-    let s = AxialSolver::new_static(grid, GeometryTable::vertical(l + 10.0), params, 0.0, pump);
+    let s = AxialSolver::new_static(
+        grid,
+        AxialGeometryTable::vertical(l + 10.0),
+        params,
+        0.0,
+        pump,
+    );
     let stretch = settle(s, 8.0);
     let exact = load * l / (210e9 * area);
     let err = (stretch - exact).abs() / exact;
@@ -173,7 +179,13 @@ fn static_stretch_in_a_fluid_counts_the_pressure_on_the_end_face() {
         },
     };
     let pump = PumpState::top_of_stroke(&params.pump, 0.0);
-    let s = AxialSolver::new_static(grid, GeometryTable::vertical(l + 10.0), params, 0.0, pump);
+    let s = AxialSolver::new_static(
+        grid,
+        AxialGeometryTable::vertical(l + 10.0),
+        params,
+        0.0,
+        pump,
+    );
     let snap_static = s.snapshot();
     let stretch = settle(s, 8.0);
     let exact = G * l * l * (7800.0 - 2.0 * rho_f) / (2.0 * 210e9);

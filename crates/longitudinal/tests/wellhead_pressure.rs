@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use rodwear_longitudinal::{
-    AxialSolver, GeometryTable, PumpParams, PumpState, RodGrid, SolverParams,
+    AxialGeometryTable, AxialSolver, PumpParams, PumpState, RodGrid, SolverParams,
 };
 
 /// A uniform rod hanging in a vertical well with a gas-filled (weightless) annulus at the
@@ -38,7 +38,7 @@ fn wellhead_pressure_lifts_the_polished_rod_by_p_times_rod_area() {
     let pump = PumpState::top_of_stroke(&params.pump, 6.0);
     let s = AxialSolver::new_static(
         grid,
-        GeometryTable::vertical(length + 10.0),
+        AxialGeometryTable::vertical(length + 10.0),
         params,
         0.0,
         pump,
@@ -92,7 +92,7 @@ fn polished_rod_load_is_weight_in_air_plus_true_bottom_force() {
     let pump = PumpState::top_of_stroke(&params.pump, stroke);
     let s = AxialSolver::new_static(
         grid,
-        GeometryTable::vertical(length + 10.0),
+        AxialGeometryTable::vertical(length + 10.0),
         params,
         0.0,
         pump,

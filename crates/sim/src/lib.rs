@@ -2,6 +2,28 @@
 //! and the wear accumulator — shared by `rodwear simulate`, the FMU, `rodwear report` and
 //! `rodwear batch`, so all of them run the same code.
 //!
+//! Run a well and read its tubing life and per-node tables (here the bundled paper well, on
+//! coarse nodes and one cycle so that the example takes seconds):
+//!
+//! ```
+//! use rodwear_sim::{simulate, SimOptions};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../wells/paper-example");
+//! let mut well = rodwear_well::load_well(std::path::Path::new(dir))?;
+//! well.transverse.node_spacing = 2.0; // m; the well says 0.5
+//! let opts = SimOptions { cycles: 1, ..SimOptions::default() };
+//! let result = simulate(&well, &opts)?; // or `run(&well, &opts, &mut |progress| ...)`
+//!
+//! let life = result.tubing_life_years().expect("the paper well wears its tubing");
+//! let critical = result.critical_depth().expect("and has a critical depth");
+//! assert!(life.is_finite() && life > 0.0);
+//! assert!(critical.md > 0.0 && critical.md < well.rod_string_length());
+//! let worst = result.node_stats.iter().map(|s| s.max_side_load_n).fold(0.0, f64::max);
+//! println!("tubing life {life:.1} years, critical at {:.0} m MD; worst side load {worst:.0} N",
+//!          critical.md);
+//! # Ok::<(), rodwear_sim::SimError>(())
+//! ```
+//!
 //! Two ways in:
 //!
 //! - **Stepping** (the FMU's doStep): [`Simulation::new`] builds everything from a [`Well`]
@@ -69,6 +91,7 @@ pub use result::{
     ContactMap, LongitudinalCycle, ModelComparison, ModelDifference, PeriodicState, RunResult,
     SideLoad, Stroke,
 };
+pub use rodwear_wear::{CriticalDepth, WearResult};
 pub use run::{run, run_with, simulate, AxialCycle};
 pub use setup::{geometry_table, PeriodicCriterion, Progress, SimOptions};
 pub use simulation::{Drive, Outputs, Simulation};

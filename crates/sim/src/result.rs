@@ -6,7 +6,7 @@ use rodwear_transverse::stats::{
     CycleTable, MonitorSeries, MonitorTable, NodeStats, Snapshot, SnapshotTable,
 };
 use rodwear_transverse::TransverseNode;
-use rodwear_wear::WearResult;
+use rodwear_wear::{CriticalDepth, WearResult};
 use rodwear_well::{ContactForceRule, TransverseModel};
 
 /// Side load of one coupling or one rod body over the recorded cycle, N.
@@ -92,6 +92,17 @@ pub enum Stroke {
 }
 
 impl RunResult {
+    /// Shortest tubing life over the depth bins, years (None: no wear model, or no wear
+    /// anywhere).
+    pub fn tubing_life_years(&self) -> Option<f64> {
+        self.wear.as_ref()?.tubing_life_years
+    }
+
+    /// The depth bin with the shortest tubing life (None: no wear model, or no wear).
+    pub fn critical_depth(&self) -> Option<&CriticalDepth> {
+        self.wear.as_ref()?.critical.as_ref()
+    }
+
     /// How strongly the string vibrates: the time standard deviation of each node's distance
     /// from the borehole axis over one half of the recorded cycle, averaged over the nodes
     /// with rod coordinate in `(from_x, to_x]`, m. Read from the contact map, so its time

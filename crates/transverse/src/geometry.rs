@@ -41,7 +41,9 @@ impl GeometrySample {
     }
 }
 
-/// Uniform MD table of [`GeometrySample`]s.
+/// Uniform MD table of [`GeometrySample`]s: the hole in the Bishop frame. (The longitudinal
+/// model reads TVD, tangent and curvature vector from its own table,
+/// `rodwear_longitudinal::AxialGeometryTable`.)
 #[derive(Debug, Clone)]
 pub struct GeometryTable {
     md_start: f64,

@@ -15,7 +15,10 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
-use rodwear_transverse::{GeometrySample, GeometryTable, Mesh, NodalAxial, TransverseSolver};
+use rodwear_transverse::stats::NodeStatsRecorder;
+use rodwear_transverse::{
+    GeometrySample, GeometryTable, Mesh, NodalAxial, StepFrame, StepObserver, TransverseSolver,
+};
 use rodwear_well::{ContactBody, ContactForceRule, RodKind, RodTaper, TransverseModel};
 
 fn taper(length: f64) -> RodTaper {
@@ -177,4 +180,94 @@ fn advance_takes_whole_steps_without_an_extra_short_one() {
         steps.len()
     );
     assert!(worst < 1e-9, "{worst}");
+}
+
+// Step observers: an observer handed to `advance_observed` sees every RK4 step once, in
+// order, whether it is a struct, a closure, or an optional recorder; the recorders of `stats`
+// are observers.
+
+/// Counts the steps and adds up their lengths; checks they follow each other.
+#[derive(Default)]
+struct Count {
+    steps: usize,
+    time: f64,
+    last_end: Option<f64>,
+    gaps: usize,
+}
+
+impl StepObserver for Count {
+    fn observe(&mut self, frame: &StepFrame<'_>) {
+        if let Some(t) = self.last_end {
+            if ((frame.time - frame.dt) - t).abs() > 1e-9 {
+                self.gaps += 1;
+            }
+        }
+        self.steps += 1;
+        self.time += frame.dt;
+        self.last_end = Some(frame.time);
+    }
+}
+
+fn small_solver() -> (TransverseSolver, usize) {
+    let mesh = Mesh::build(&[taper(27.0)], &[], 0.062, 900.0, 0.5).unwrap();
+    let n = mesh.len();
+    let geometry = GeometryTable::constant(30.0, GeometrySample::default());
+    let init = NodalAxial::uniform(n, 0.0, 0.0, 1e4);
+    let s = TransverseSolver::new(mesh, geometry, Default::default(), &init).unwrap();
+    (s, n)
+}
+
+#[test]
+fn an_observer_sees_every_step_of_a_cycle() {
+    let (mut s, n) = small_solver();
+    // One 10 s cycle in 5 ms samples, 3 RK4 steps per sample.
+    let (period, sample, sub) = (10.0, 0.005, 3usize);
+    let samples = (period / sample) as usize;
+    let dt = sample / sub as f64;
+    let mut count = Count::default();
+    let mut closure_steps = 0usize;
+    let mut maybe: Option<Count> = Some(Count::default());
+    let mut absent: Option<Count> = None;
+    let mut stats = NodeStatsRecorder::new(s.mesh(), 0.0, period);
+    for k in 1..=samples {
+        let end = NodalAxial::uniform(n, k as f64 * sample, 0.0, 1e4);
+        // Several observers at once, as the sim driver's recording does.
+        let mut all = |f: &StepFrame<'_>| {
+            count.observe(f);
+            maybe.observe(f);
+            absent.observe(f);
+            stats.observe(f);
+            closure_steps += 1;
+        };
+        s.advance_observed(&end, dt, &mut all).unwrap();
+    }
+    assert_eq!(count.steps, samples * sub);
+    assert_eq!(closure_steps, samples * sub);
+    assert_eq!(count.gaps, 0);
+    assert!((count.time - period).abs() < 1e-9, "{}", count.time);
+    assert!((s.time() - period).abs() < 1e-9);
+    assert_eq!(maybe.as_ref().map(|c| c.steps), Some(samples * sub));
+    assert!(absent.is_none());
+    assert!(
+        (stats.duration() - period).abs() < 1e-9,
+        "{}",
+        stats.duration()
+    );
+}
+
+#[test]
+fn advance_with_a_closure_and_advance_observed_take_the_same_steps() {
+    let (mut a, n) = small_solver();
+    let (mut b, _) = small_solver();
+    let dt = 0.002;
+    let mut times_a = Vec::new();
+    let mut times_b = Count::default();
+    for k in 1..=50 {
+        let end = NodalAxial::uniform(n, k as f64 * 0.005, 0.0, 1e4);
+        a.advance(&end, dt, &mut |f| times_a.push(f.time)).unwrap();
+        b.advance_observed(&end, dt, &mut times_b).unwrap();
+    }
+    assert_eq!(times_a.len(), times_b.steps);
+    assert_eq!(a.u(), b.u());
+    assert_eq!(a.velocity_w(), b.velocity_w());
 }

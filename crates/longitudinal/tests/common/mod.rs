@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use rodwear_longitudinal::{
-    AxialSolver, GeometryTable, PumpParams, PumpState, RodGrid, SolverParams,
+    AxialGeometryTable, AxialSolver, PumpParams, PumpState, RodGrid, SolverParams,
 };
 use rodwear_well::*;
 
@@ -88,8 +88,8 @@ pub fn paper_inclination(md: f64) -> f64 {
     a - 13f64.to_radians() * ramp(md, 1050.0, 1150.0)
 }
 
-pub fn paper_geometry() -> GeometryTable {
-    GeometryTable::planar(1400.0, 0.5, paper_inclination)
+pub fn paper_geometry() -> AxialGeometryTable {
+    AxialGeometryTable::planar(1400.0, 0.5, paper_inclination)
 }
 
 /// A bare solver for a uniform rod in air: no fluid, no pump, no friction; `gravity` as given.
@@ -115,7 +115,7 @@ pub fn bare_solver(length: f64, dx: f64, damping_rate: f64, gravity: f64) -> Axi
     let pump = PumpState::top_of_stroke(&params.pump, 0.0);
     AxialSolver::new_static(
         grid,
-        GeometryTable::vertical(length + 10.0),
+        AxialGeometryTable::vertical(length + 10.0),
         params,
         0.0,
         pump,
