@@ -203,69 +203,91 @@ impl Problem {
         }
     }
 
-    /// The right-hand side of eq. (31) in the Bishop frame (see the crate docs for the
-    /// derivation): `dy = f(y)` with the stage inputs `st`; for each free node,
-    ///
-    /// rho A u_tt = F k1 + (F u')' - (EI (u'' + k1))'' - mu u_t + (rho - rho_l) g A (m1 . down)
-    ///
-    /// and the same for w with k2, m2. Models 2 and 3 drop the EI k terms (eqs. 18, 20), model 3
-    /// also the (F u')' term (eq. 20) and uses a static F. Lumped masses (coupling excess mass)
-    /// enter through `inv_mpl` (tributary length / node mass). Nodes above `first_free` (held
-    /// by the wellhead clamp) and the bottom node get zero derivatives.
+    /// The right-hand side `dy = f(y)` with the stage inputs `st` (see [`rhs`]).
     pub(super) fn rhs(&mut self, st: &Stage, first_free: usize, y: &[f64], dy: &mut [f64]) {
-        let co = &self.co;
-        let terms = self.terms;
-        let damping = self.damping;
-        let mu = &mut self.mu[..];
-        let mw = &mut self.mw[..];
-        let n = co.x.len();
-        let (u, rest) = y.split_at(n);
-        let (w, rest) = rest.split_at(n);
-        let (vu, vw) = rest.split_at(n);
-        let (du, rest) = dy.split_at_mut(n);
-        let (dw, rest) = rest.split_at_mut(n);
-        let (dvu, dvw) = rest.split_at_mut(n);
-        du.copy_from_slice(vu);
-        dw.copy_from_slice(vw);
-        let kf = if terms.bending_of_hole { 1.0 } else { 0.0 };
-        // Bending moments M = EI (u'' + k1) at every node (mirror ghosts at the ends).
-        mu[0] = co.ei[0] * ((co.a[0] + co.c[0]) * u[1] + co.b[0] * u[0] + kf * st.k1[0]);
-        mw[0] = co.ei[0] * ((co.a[0] + co.c[0]) * w[1] + co.b[0] * w[0] + kf * st.k2[0]);
-        for i in 1..n - 1 {
-            let cu = co.a[i] * u[i - 1] + co.b[i] * u[i] + co.c[i] * u[i + 1];
-            let cw = co.a[i] * w[i - 1] + co.b[i] * w[i] + co.c[i] * w[i + 1];
-            mu[i] = co.ei[i] * (cu + kf * st.k1[i]);
-            mw[i] = co.ei[i] * (cw + kf * st.k2[i]);
-        }
-        let l = n - 1;
-        mu[l] = co.ei[l] * ((co.a[l] + co.c[l]) * u[l - 1] + co.b[l] * u[l] + kf * st.k1[l]);
-        mw[l] = co.ei[l] * ((co.a[l] + co.c[l]) * w[l - 1] + co.b[l] * w[l] + kf * st.k2[l]);
-
-        let gs = if terms.geometric_stiffness { 1.0 } else { 0.0 };
-        for i in 0..first_free.min(n) {
-            dvu[i] = 0.0;
-            dvw[i] = 0.0;
-            du[i] = 0.0;
-            dw[i] = 0.0;
-        }
-        for i in first_free.max(1)..n - 1 {
-            let bend_u = co.a[i] * mu[i - 1] + co.b[i] * mu[i] + co.c[i] * mu[i + 1];
-            let bend_w = co.a[i] * mw[i - 1] + co.b[i] * mw[i] + co.c[i] * mw[i + 1];
-            let fp = st.force_half[i] * co.inv_h[i];
-            let fm = st.force_half[i - 1] * co.inv_h[i - 1];
-            let geo_u = co.alpha[i] * (fp * (u[i + 1] - u[i]) - fm * (u[i] - u[i - 1]));
-            let geo_w = co.alpha[i] * (fp * (w[i + 1] - w[i]) - fm * (w[i] - w[i - 1]));
-            let f = st.force[i];
-            let fu = f * st.k1[i] + gs * geo_u - bend_u - damping * vu[i]
-                + co.weight_pl[i] * st.down1[i];
-            let fw = f * st.k2[i] + gs * geo_w - bend_w - damping * vw[i]
-                + co.weight_pl[i] * st.down2[i];
-            dvu[i] = fu * co.inv_mpl[i];
-            dvw[i] = fw * co.inv_mpl[i];
-        }
-        dvu[l] = 0.0;
-        dvw[l] = 0.0;
-        du[l] = 0.0;
-        dw[l] = 0.0;
+        rhs(
+            &self.co,
+            self.terms,
+            self.damping,
+            st,
+            first_free,
+            y,
+            dy,
+            &mut self.mu,
+            &mut self.mw,
+        );
     }
+}
+
+/// The right-hand side of eq. (31) in the Bishop frame (see the crate docs for the
+/// derivation): for each free node,
+///
+/// rho A u_tt = F k1 + (F u')' - (EI (u'' + k1))'' - mu u_t + (rho - rho_l) g A (m1 . down)
+///
+/// and the same for w with k2, m2. Models 2 and 3 drop the EI k terms (eqs. 18, 20), model 3
+/// also the (F u')' term (eq. 20) and uses a static F. Lumped masses (coupling excess mass)
+/// enter through `inv_mpl` (tributary length / node mass). Nodes above `first_free` (held
+/// by the wellhead clamp) and the bottom node get zero derivatives. A free function of
+/// slices (not a method) so that the compiler knows the outputs alias none of the inputs.
+#[allow(clippy::too_many_arguments)]
+fn rhs(
+    co: &Coeffs,
+    terms: Terms,
+    damping: f64,
+    st: &Stage,
+    first_free: usize,
+    y: &[f64],
+    dy: &mut [f64],
+    mu: &mut [f64],
+    mw: &mut [f64],
+) {
+    let n = co.x.len();
+    let (u, rest) = y.split_at(n);
+    let (w, rest) = rest.split_at(n);
+    let (vu, vw) = rest.split_at(n);
+    let (du, rest) = dy.split_at_mut(n);
+    let (dw, rest) = rest.split_at_mut(n);
+    let (dvu, dvw) = rest.split_at_mut(n);
+    du.copy_from_slice(vu);
+    dw.copy_from_slice(vw);
+    let kf = if terms.bending_of_hole { 1.0 } else { 0.0 };
+    // Bending moments M = EI (u'' + k1) at every node (mirror ghosts at the ends).
+    mu[0] = co.ei[0] * ((co.a[0] + co.c[0]) * u[1] + co.b[0] * u[0] + kf * st.k1[0]);
+    mw[0] = co.ei[0] * ((co.a[0] + co.c[0]) * w[1] + co.b[0] * w[0] + kf * st.k2[0]);
+    for i in 1..n - 1 {
+        let cu = co.a[i] * u[i - 1] + co.b[i] * u[i] + co.c[i] * u[i + 1];
+        let cw = co.a[i] * w[i - 1] + co.b[i] * w[i] + co.c[i] * w[i + 1];
+        mu[i] = co.ei[i] * (cu + kf * st.k1[i]);
+        mw[i] = co.ei[i] * (cw + kf * st.k2[i]);
+    }
+    let l = n - 1;
+    mu[l] = co.ei[l] * ((co.a[l] + co.c[l]) * u[l - 1] + co.b[l] * u[l] + kf * st.k1[l]);
+    mw[l] = co.ei[l] * ((co.a[l] + co.c[l]) * w[l - 1] + co.b[l] * w[l] + kf * st.k2[l]);
+
+    let gs = if terms.geometric_stiffness { 1.0 } else { 0.0 };
+    for i in 0..first_free.min(n) {
+        dvu[i] = 0.0;
+        dvw[i] = 0.0;
+        du[i] = 0.0;
+        dw[i] = 0.0;
+    }
+    for i in first_free.max(1)..n - 1 {
+        let bend_u = co.a[i] * mu[i - 1] + co.b[i] * mu[i] + co.c[i] * mu[i + 1];
+        let bend_w = co.a[i] * mw[i - 1] + co.b[i] * mw[i] + co.c[i] * mw[i + 1];
+        let fp = st.force_half[i] * co.inv_h[i];
+        let fm = st.force_half[i - 1] * co.inv_h[i - 1];
+        let geo_u = co.alpha[i] * (fp * (u[i + 1] - u[i]) - fm * (u[i] - u[i - 1]));
+        let geo_w = co.alpha[i] * (fp * (w[i + 1] - w[i]) - fm * (w[i] - w[i - 1]));
+        let f = st.force[i];
+        let fu =
+            f * st.k1[i] + gs * geo_u - bend_u - damping * vu[i] + co.weight_pl[i] * st.down1[i];
+        let fw =
+            f * st.k2[i] + gs * geo_w - bend_w - damping * vw[i] + co.weight_pl[i] * st.down2[i];
+        dvu[i] = fu * co.inv_mpl[i];
+        dvw[i] = fw * co.inv_mpl[i];
+    }
+    dvu[l] = 0.0;
+    dvw[l] = 0.0;
+    du[l] = 0.0;
+    dw[l] = 0.0;
 }
