@@ -16,14 +16,16 @@ pub struct SimOptions {
     pub contact_rule: Option<ContactForceRule>,
     /// Transverse time step, s; None: `well.transverse.time_step`, else the stability limit.
     pub time_step: Option<f64>,
-    /// Transverse cycles [`run`] simulates from rest; statistics come from the last. >= 1.
-    /// Default 2 (the first absorbs the start from rest on the axis).
+    /// Transverse cycles [`run`](crate::run) simulates from rest; statistics come from the
+    /// last. >= 1. Default 2 (the first absorbs the start from rest on the axis).
     pub cycles: u32,
     /// Snapshot times, s from the start of the recorded cycle (seed: 3 s and 9 s).
     pub snapshot_times: Vec<f64>,
     /// Monitored depths (rod coordinate = MD at the bottom of the stroke), m.
     pub monitor_depths: Vec<f64>,
-    /// Number of fixed depth bins of [`Outputs::contact_force_bins_n_per_m`]. Default 20.
+    /// Number of fixed depth bins of
+    /// [`Outputs::contact_force_bins_n_per_m`](crate::Outputs::contact_force_bins_n_per_m).
+    /// Default 20.
     pub depth_bins: usize,
     /// Samples per cycle of the contact map. Default 1000.
     pub map_samples_per_cycle: usize,
@@ -38,7 +40,7 @@ pub struct SimOptions {
 /// two consecutive cycles differs by less than `tolerance`, relative, in the L1 norm over all
 /// nodes (the quantity the wear model integrates). The cycle after the first repeat is
 /// recorded; at most `max_cycles` cycles in all (the last recorded even if not repeating,
-/// which [`RunResult::periodic`] reports).
+/// which [`RunResult::periodic`](crate::RunResult::periodic) reports).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodicCriterion {
     /// Relative L1 change of the per-node mean contact force between consecutive cycles.
@@ -74,7 +76,7 @@ impl Default for SimOptions {
     }
 }
 
-/// Progress of [`run`].
+/// Progress of [`run`](crate::run).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {
     /// "longitudinal" or "transverse".
