@@ -16,10 +16,10 @@
 //! are scalar variables `contact_force[1]` to `contact_force[20]`:
 //!
 //! ```
-//! use rodwear::variables::{scalar_variables, CONTACT_BINS};
-//! let xml = rodwear::model_description_xml();
-//! assert!(xml.contains(&rodwear::guid()));
-//! assert!(xml.contains(rodwear::MODEL_IDENTIFIER));
+//! use rodwear_fmu::variables::{scalar_variables, CONTACT_BINS};
+//! let xml = rodwear_fmu::model_description_xml();
+//! assert!(xml.contains(&rodwear_fmu::guid()));
+//! assert!(xml.contains(rodwear_fmu::MODEL_IDENTIFIER));
 //! let names: Vec<String> = scalar_variables().into_iter().map(|v| v.name).collect();
 //! assert_eq!(CONTACT_BINS, 20);
 //! assert!(names.iter().any(|n| n == "contact_force[20]"));

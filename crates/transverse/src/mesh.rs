@@ -21,8 +21,8 @@ use rodwear_well::{ContactBody, GuideSpec, RodTaper};
 
 use crate::error::TransverseError;
 
-/// Standard gravity, m/s2.
-pub const GRAVITY: f64 = 9.806_65;
+/// Standard gravity, m/s2 (the one definition is in `rodwear_well::units`).
+pub use rodwear_well::units::GRAVITY;
 
 /// Density of rod-guide material for the guide's lumped mass, kg/m3 (glass-filled polyamide
 /// and PPS guides are 1.3-1.6 g/cm3; GuideSpec carries no mass).
