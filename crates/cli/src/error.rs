@@ -1,5 +1,6 @@
 //! The command line's error: bad input (exit 2) or anything else (exit 1).
 
+use rodwear_sim::SimError;
 use rodwear_well::InputError;
 
 #[derive(Debug, thiserror::Error)]
@@ -27,5 +28,34 @@ impl CliError {
 impl From<std::io::Error> for CliError {
     fn from(e: std::io::Error) -> Self {
         CliError::Failed(e.to_string())
+    }
+}
+
+/// The CLI error of a failed simulation: bad input (exit 2) where the cause is something the
+/// user set (the well's files, an option, a time step or node spacing RK4 cannot work with),
+/// else a failed run (exit 1).
+pub(crate) fn sim_failed(e: SimError) -> CliError {
+    match e {
+        SimError::Input(i) => CliError::Input(i),
+        SimError::Longitudinal(rodwear_longitudinal::LongitudinalError::Input(i)) => {
+            CliError::Input(i)
+        }
+        SimError::BadOption { .. } => CliError::Usage(e.to_string()),
+        // A step the user asked for (--time-step or transverse.time_step) that RK4 cannot
+        // take is bad input, not a failed run.
+        SimError::Transverse(rodwear_transverse::TransverseError::UnstableStep {
+            dt_s,
+            limit_s,
+        }) => CliError::Usage(format!(
+            "--time-step / transverse.time_step: {dt_s} s exceeds the RK4 stability limit \
+             {limit_s:.6} s of this well's mesh; use a smaller step or leave it out"
+        )),
+        // A node spacing so fine that the explicit step falls below the accepted minimum.
+        SimError::Transverse(
+            ref t @ rodwear_transverse::TransverseError::TimeStepTooSmall { .. },
+        ) => CliError::Usage(format!(
+            "transverse.node_spacing (or a short taper): {t}; use a coarser node_spacing"
+        )),
+        other => CliError::Failed(other.to_string()),
     }
 }

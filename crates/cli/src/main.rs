@@ -2,6 +2,7 @@
 
 mod cmd;
 mod error;
+mod options;
 mod output;
 
 use std::process::ExitCode;

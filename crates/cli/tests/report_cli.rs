@@ -403,8 +403,8 @@ fn guide_threshold_flag_overrides_the_well_and_guides_lower_the_wear() {
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (c_md, c_without, c_with) = (
         col("md_m"),
-        col("wall_loss_mm_after_year"),
-        col("wall_loss_mm_after_year_with_guides"),
+        col("wall_loss_after_year_mm"),
+        col("wall_loss_with_guides_after_year_mm"),
     );
     let (from, to) = (
         guides[0]["from_md_m"].as_f64().unwrap(),

@@ -17,16 +17,7 @@ const MAX_POINTS: usize = 1200;
 /// Points of the wall-loss profiles (deepest groove per run of bins).
 const WALL_POINTS: usize = 300;
 
-/// A number as people read it, in the shortest form that parses back to the same f64:
-/// plain decimals between 1e-3 and 1e7, exponent notation (`2e-10`) outside.
-pub fn show(value: f64) -> String {
-    let a = value.abs();
-    if a != 0.0 && a.is_finite() && !(1e-3..1e7).contains(&a) {
-        format!("{value:e}")
-    } else {
-        format!("{value}")
-    }
-}
+pub use rodwear_output::table::show;
 
 /// A number from the summary, tagged with its JSON path.
 fn v(key: &str, value: f64) -> String {

@@ -14,10 +14,15 @@
 pub mod guides;
 pub mod html;
 pub mod input;
+pub mod paper;
 pub mod pipeline;
+pub mod simulate_plots;
 pub mod summary;
 
-use std::fmt::Write as _;
+use rodwear_output::table::{
+    CriticalDepthRow, CriticalDepthsTable, GuideRow, GuidesTable, ReportCouplingRow,
+    ReportCouplingsTable, Table, WearByDepthTable,
+};
 
 pub use guides::{
     recommend, side_load_per_coupling, CouplingLoad, GuideInterval, GuideRecommendation,
@@ -46,131 +51,85 @@ pub fn build(input: &ReportInput) -> Result<ReportFiles, serde_json::Error> {
         ("summary.json".to_string(), json.into_bytes()),
         (
             "wear_by_depth.csv".to_string(),
-            wear_by_depth_csv(input).into_bytes(),
+            wear_by_depth_table(input).to_csv().into_bytes(),
         ),
         (
             "couplings.csv".to_string(),
-            couplings_csv(input).into_bytes(),
+            couplings_table(input).to_csv().into_bytes(),
         ),
         (
             "critical_depths.csv".to_string(),
-            critical_csv(&summary).into_bytes(),
+            critical_table(&summary).to_csv().into_bytes(),
         ),
-        ("guides.csv".to_string(), guides_csv(&summary).into_bytes()),
+        (
+            "guides.csv".to_string(),
+            guides_table(&summary).to_csv().into_bytes(),
+        ),
     ];
     Ok(ReportFiles { summary, files })
 }
 
-fn num(x: f64) -> String {
-    if x.is_finite() {
-        html::show(summary::sig(x, 8))
-    } else {
-        String::new()
+/// wear_by_depth.csv: wear per MD bin of tubing (every bin).
+pub fn wear_by_depth_table(input: &ReportInput) -> WearByDepthTable<'_> {
+    WearByDepthTable {
+        wear: &input.run.wear,
+        year: input.options.year,
+        guided: input.guided.as_ref().map(|g| &g.wear),
     }
 }
 
-/// Wear per MD bin of tubing (every bin).
-fn wear_by_depth_csv(input: &ReportInput) -> String {
-    let w = &input.run.wear;
-    let year = input.options.year;
-    let guided = input.guided.as_ref();
-    let mut o = String::from(
-        "md_m,energy_j_per_year,groove_area_mm2_per_year,wall_loss_mm_after_year,wall_loss_fraction_after_year,life_years,angle_from_high_side_deg,groove_radius_mm",
-    );
-    if guided.is_some() {
-        o.push_str(",wall_loss_mm_after_year_with_guides,life_years_with_guides");
-    }
-    o.push('\n');
-    for (k, b) in w.bins.iter().enumerate() {
-        let d = b.depth_after(year, w.bore_radius);
-        let _ = write!(
-            o,
-            "{},{},{},{},{},{},{},{}",
-            num(b.md),
-            num(b.energy_per_year),
-            num(b.area_per_year * 1e6),
-            num(d * 1e3),
-            num(d / w.wall_thickness),
-            b.life_years.map_or_else(String::new, num),
-            num(b.angle_from_high_side.to_degrees()),
-            num(b.groove_radius * 1e3)
-        );
-        if let Some(g) = guided {
-            let gb = g.wear.bins.get(k);
-            let _ = write!(
-                o,
-                ",{},{}",
-                gb.map_or_else(String::new, |b| num(b
-                    .depth_after(year, g.wear.bore_radius)
-                    * 1e3)),
-                gb.and_then(|b| b.life_years).map_or_else(String::new, num)
-            );
-        }
-        o.push('\n');
-    }
-    o
+/// The report's couplings.csv.
+pub fn couplings_table(input: &ReportInput) -> ReportCouplingsTable {
+    ReportCouplingsTable(
+        side_load_per_coupling(&input.run.wear)
+            .into_iter()
+            .map(|c| ReportCouplingRow {
+                number: c.number,
+                md_m: c.x,
+                mean_md_m: c.mean_md,
+                mean_joint_side_load_n: c.side_load,
+                max_contact_force_n_per_m: c.max_force_per_length,
+                contact_fraction: c.contact_fraction,
+                radial_wear_m_per_year: c.radial_loss_per_year,
+                guided: c.guided,
+                above_guide_threshold: c.side_load > input.options.guide_threshold,
+            })
+            .collect(),
+    )
 }
 
-fn couplings_csv(input: &ReportInput) -> String {
-    let mut o = String::from(
-        "coupling,x_m,mean_md_m,side_load_n,side_load_lbf,max_force_per_length_n_per_m,contact_fraction,radial_wear_mm_per_year,guided,above_guide_threshold\n",
-    );
-    for c in side_load_per_coupling(&input.run.wear) {
-        let _ = writeln!(
-            o,
-            "{},{},{},{},{},{},{},{},{},{}",
-            c.number,
-            num(c.x),
-            num(c.mean_md),
-            num(c.side_load),
-            num(c.side_load / 4.448_221_615_260_5),
-            num(c.max_force_per_length),
-            num(c.contact_fraction),
-            num(c.radial_loss_per_year * 1e3),
-            c.guided,
-            c.side_load > input.options.guide_threshold
-        );
-    }
-    o
+/// critical_depths.csv.
+pub fn critical_table(s: &Summary) -> CriticalDepthsTable {
+    CriticalDepthsTable(
+        s.critical_depths
+            .iter()
+            .map(|e| CriticalDepthRow {
+                rank: e.rank,
+                md_m: e.md_m,
+                life_years: e.life_years,
+                wall_loss_mm: e.wall_loss_mm,
+                angle_from_high_side_deg: e.angle_from_high_side_deg,
+                deviation_section: e.in_deviation_section,
+            })
+            .collect(),
+    )
 }
 
-fn critical_csv(s: &Summary) -> String {
-    let mut o = String::from(
-        "rank,md_m,life_years,wall_loss_mm,angle_from_high_side_deg,deviation_section\n",
-    );
-    for e in &s.critical_depths {
-        let _ = writeln!(
-            o,
-            "{},{},{},{},{},{}",
-            e.rank,
-            html::show(e.md_m),
-            html::show(e.life_years),
-            html::show(e.wall_loss_mm),
-            html::show(e.angle_from_high_side_deg),
-            e.in_deviation_section
-                .map_or_else(String::new, |n| n.to_string())
-        );
-    }
-    o
-}
-
-fn guides_csv(s: &Summary) -> String {
-    let mut o = String::from(
-        "from_md_m,to_md_m,couplings_above_threshold,max_side_load_n,per_rod,guide_od_mm,guide_length_m,guide_wear_factor_per_psi\n",
-    );
-    for g in &s.recommended_guides {
-        let _ = writeln!(
-            o,
-            "{},{},{},{},{},{},{},{}",
-            html::show(g.from_md_m),
-            html::show(g.to_md_m),
-            g.couplings_above_threshold,
-            html::show(g.max_side_load_n),
-            g.per_rod,
-            html::show(g.guide_od_mm),
-            html::show(g.guide_length_m),
-            html::show(g.guide_wear_factor_per_psi)
-        );
-    }
-    o
+/// guides.csv.
+pub fn guides_table(s: &Summary) -> GuidesTable {
+    GuidesTable(
+        s.recommended_guides
+            .iter()
+            .map(|g| GuideRow {
+                from_md_m: g.from_md_m,
+                to_md_m: g.to_md_m,
+                couplings_above_threshold: g.couplings_above_threshold,
+                max_side_load_n: g.max_side_load_n,
+                per_rod: g.per_rod,
+                guide_od_mm: g.guide_od_mm,
+                guide_length_m: g.guide_length_m,
+                guide_wear_factor_per_psi: g.guide_wear_factor_per_psi,
+            })
+            .collect(),
+    )
 }

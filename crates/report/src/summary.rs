@@ -14,16 +14,7 @@ const LBF: f64 = 4.448_221_615_260_5;
 /// Dogleg severity that makes an interval a deviation section: 1 deg / 30 m.
 pub const DEVIATION_DLS: f64 = std::f64::consts::PI / 180.0 / 30.0;
 
-/// Round to `n` significant digits (through the decimal representation, so that the printed
-/// value is exactly the stored one).
-pub fn sig(x: f64, n: usize) -> f64 {
-    if !x.is_finite() || x == 0.0 {
-        return x;
-    }
-    format!("{:.*e}", n.saturating_sub(1), x)
-        .parse()
-        .unwrap_or(x)
-}
+pub use rodwear_output::table::sig;
 
 fn r(x: f64) -> f64 {
     sig(x, 5)

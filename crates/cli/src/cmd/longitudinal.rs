@@ -7,10 +7,10 @@
 //! axial force, then min/max/mean effective force), `summary.json`, and the plots
 //! `surface_card.svg`, `pump_card.svg`, `axial_force.svg`.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use rodwear_longitudinal::{run_to_periodic, CycleOptions, LongitudinalError, PeriodicCycle};
+use rodwear_output::table::{AxialTable, CardsTable, LongitudinalSummary, Table};
 use rodwear_plot::LinePlot;
 use rodwear_well::{load_well, Trajectory, Well};
 
@@ -54,9 +54,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
 
     let mut out = OutputDir::new(&args.out)?;
-    out.write("cards.csv", cards_csv(&cycle))?;
-    out.write("axial.csv", axial_csv(&cycle))?;
-    out.write("summary.json", summary_json(&well, &cycle)?)?;
+    out.write("cards.csv", CardsTable(&cycle).to_csv())?;
+    out.write("axial.csv", AxialTable(cycle.envelope()).to_csv())?;
+    let summary = LongitudinalSummary::new(&well, &cycle)
+        .to_json()
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    out.write("summary.json", summary)?;
     let (surface, pump, axial) = plots(&well, &cycle);
     out.write("surface_card.svg", surface)?;
     out.write("pump_card.svg", pump)?;
@@ -65,73 +68,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         println!("wrote {}", path.display());
     }
     Ok(())
-}
-
-fn cards_csv(c: &PeriodicCycle) -> String {
-    let mut s = String::from(
-        "time_s,polished_rod_position_m,polished_rod_load_n,pump_position_m,pump_load_n\n",
-    );
-    for (k, t) in c.times().iter().enumerate() {
-        let snap = c.snapshot_scalars(k);
-        let _ = writeln!(
-            s,
-            "{:.4},{:.6},{:.3},{:.6},{:.3}",
-            t, snap.0, snap.1, snap.2, snap.3
-        );
-    }
-    s
-}
-
-fn axial_csv(c: &PeriodicCycle) -> String {
-    let e = c.envelope();
-    let mut s = String::from(
-        "md_m,min_axial_force_n,max_axial_force_n,mean_axial_force_n,min_effective_force_n,max_effective_force_n,mean_effective_force_n\n",
-    );
-    for i in 0..e.md.len() {
-        let _ = writeln!(
-            s,
-            "{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3}",
-            e.md[i],
-            e.true_min[i],
-            e.true_max[i],
-            e.true_mean[i],
-            e.effective_min[i],
-            e.effective_max[i],
-            e.effective_mean[i]
-        );
-    }
-    s
-}
-
-fn summary_json(well: &Well, c: &PeriodicCycle) -> Result<String, CliError> {
-    let env = c.envelope();
-    let range = |r: Option<(f64, f64)>| match r {
-        Some((a, b)) => serde_json::json!({ "top_md_m": a, "bottom_md_m": b }),
-        None => serde_json::Value::Null,
-    };
-    let pump_loads = c.pump_load();
-    let v = serde_json::json!({
-        "well": well.name,
-        "peak_polished_rod_load_n": c.peak_polished_rod_load(),
-        "min_polished_rod_load_n": c.min_polished_rod_load(),
-        "polished_rod_stroke_m": c.stroke(),
-        "pump_stroke_m": c.pump_stroke(),
-        "delivered_plunger_travel_m": c.delivered_travel,
-        "peak_pump_load_n": pump_loads.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)),
-        "min_pump_load_n": pump_loads.iter().fold(f64::INFINITY, |m, v| m.min(*v)),
-        "period_s": c.period(),
-        "time_step_s": c.time_step,
-        "record_count": c.len(),
-        "cycles_run": c.cycles_run,
-        "converged": c.converged,
-        "last_cycle_change": if c.last_change.is_finite() { serde_json::json!(c.last_change) } else { serde_json::Value::Null },
-        "periodic_tolerance": well.longitudinal.periodic_tolerance,
-        "energy": c.energy,
-        "effective_compression": range(env.compression_range(true)),
-        "true_compression": range(env.compression_range(false)),
-        "notes": "Loads in N, tension positive. Polished-rod load is a true force; pump load and the effective columns are effective forces (true + fluid pressure x rod area), which govern buckling and side load. md_m of axial.csv is the MD of each rod node at the bottom of the stroke (eq. 16 with u_s = S).",
-    });
-    serde_json::to_string_pretty(&v).map_err(|e| CliError::Failed(e.to_string()))
 }
 
 fn plots(well: &Well, c: &PeriodicCycle) -> (String, String, String) {

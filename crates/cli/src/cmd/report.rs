@@ -36,7 +36,7 @@ pub struct Args {
     pub no_guide_comparison: bool,
     /// Transverse model 1, 2 or 3 (default: the well's).
     #[arg(long, allow_negative_numbers = true)]
-    pub model: Option<u8>,
+    pub model: Option<crate::options::Model>,
 }
 
 /// Progress on stderr: one line per phase (a live percentage on a terminal).
@@ -98,7 +98,7 @@ fn map_error(e: ReportError) -> CliError {
             well,
             phase,
             source,
-        } => match super::simulate::failed(*source) {
+        } => match crate::error::sim_failed(*source) {
             CliError::Input(i) => CliError::Input(i),
             CliError::Usage(m) => CliError::Usage(format!("{well}: {m}")),
             CliError::Failed(m) => CliError::Failed(format!("{well}: {phase}: {m}")),
@@ -108,12 +108,7 @@ fn map_error(e: ReportError) -> CliError {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let model = match args.model {
-        None => None,
-        Some(n) => Some(TransverseModel::from_number(n as i64).ok_or_else(|| {
-            CliError::Usage(format!("--model {n}: the transverse model is 1, 2 or 3"))
-        })?),
-    };
+    let model = args.model.map(TransverseModel::from);
     let guide_threshold = match &args.guide_threshold {
         None => None,
         Some(text) => Some(

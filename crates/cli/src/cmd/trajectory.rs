@@ -14,9 +14,9 @@
 //!   the horizontal displacement along the closure azimuth, the direction from the first to
 //!   the last station).
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use rodwear_output::table::{StationsTable, Table, TrajectoryTable};
 use rodwear_plot::LinePlot;
 use rodwear_well::units::{parse_quantity, Dimension};
 use rodwear_well::{load_well, Trajectory};
@@ -39,11 +39,6 @@ pub struct Args {
     pub spacing: String,
 }
 
-/// Degrees per 30 m from rad/m.
-fn dls_deg_per_30m(rad_per_m: f64) -> f64 {
-    rad_per_m.to_degrees() * 30.0
-}
-
 /// The MDs of trajectory.csv: from the first to the last station every `spacing`, the last
 /// station included.
 pub fn sample_mds(traj: &Trajectory, spacing: f64) -> Vec<f64> {
@@ -54,55 +49,6 @@ pub fn sample_mds(traj: &Trajectory, spacing: f64) -> Vec<f64> {
         v.push(b);
     }
     v
-}
-
-fn trajectory_csv(traj: &Trajectory, mds: &[f64]) -> String {
-    let mut s = String::with_capacity(mds.len() * 120);
-    s.push_str(
-        "md_m,north_m,east_m,tvd_m,inc_deg,azi_deg,dls_deg_per_30m,curvature_per_m,torsion_per_m\n",
-    );
-    for &md in mds {
-        let p = traj.at(md);
-        let _ = writeln!(
-            s,
-            "{:.4},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.9e},{:.9e}",
-            md,
-            p.position.x,
-            p.position.y,
-            p.position.z,
-            p.inclination.to_degrees(),
-            p.azimuth.to_degrees(),
-            dls_deg_per_30m(traj.dogleg_severity(md)),
-            p.curvature,
-            p.torsion
-        );
-    }
-    s
-}
-
-fn stations_csv(traj: &Trajectory) -> String {
-    let mut s = String::new();
-    s.push_str("md_m,inc_deg,azi_deg,north_m,east_m,tvd_m,dls_deg_per_30m\n");
-    let mc = traj.minimum_curvature_positions();
-    for (i, (st, p)) in traj.survey().stations.iter().zip(&mc).enumerate() {
-        let dls = if i == 0 {
-            0.0
-        } else {
-            dls_deg_per_30m(traj.dogleg_severity(st.md))
-        };
-        let _ = writeln!(
-            s,
-            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6}",
-            st.md,
-            st.inclination.to_degrees(),
-            st.azimuth.to_degrees(),
-            p.x,
-            p.y,
-            p.z,
-            dls
-        );
-    }
-    s
 }
 
 fn plots(name: &str, traj: &Trajectory, mds: &[f64]) -> (String, String) {
@@ -163,8 +109,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let mds = sample_mds(&traj, spacing);
     let mut out = OutputDir::new(&args.out)?;
-    out.write("trajectory.csv", trajectory_csv(&traj, &mds))?;
-    out.write("stations.csv", stations_csv(&traj))?;
+    let table = TrajectoryTable {
+        trajectory: &traj,
+        mds: &mds,
+    };
+    out.write("trajectory.csv", table.to_csv())?;
+    out.write("stations.csv", StationsTable::new(&traj).to_csv())?;
     let (plan, section) = plots(&well.name, &traj, &mds);
     out.write("plan_view.svg", plan)?;
     out.write("vertical_section.svg", section)?;

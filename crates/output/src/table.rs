@@ -1,1 +1,0 @@
-//! The output tables: one type per table, its columns (names carry units) and its writer.

@@ -1,0 +1,202 @@
+//! summary.json of `rodwear simulate`, typed.
+
+use rodwear_longitudinal::{EnergyBalance, PeriodicCycle};
+use rodwear_sim::{
+    ContactForceRule, CycleTable, ModelComparison, MonitorTable, RunResult, SnapshotTable,
+};
+use rodwear_well::Well;
+use serde::Serialize;
+
+/// The wear part of one model's summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WearSummary {
+    /// Years until the first bin wears through; null where nothing wears.
+    pub tubing_life_years: Option<f64>,
+    /// MD of that bin, m.
+    pub critical_md_m: Option<f64>,
+    /// Groove depth of that bin after one operating year, m.
+    pub critical_depth_after_one_year_m: Option<f64>,
+}
+
+/// One model's entry of summary.json.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulateModelSummary<'a> {
+    /// Transverse model of the seed paper: 1, 2 or 3.
+    pub model: u8,
+    /// `physical` or `paper`.
+    pub contact_rule: &'static str,
+    pub time_step_s: f64,
+    pub period_s: f64,
+    pub cycles: u32,
+    /// The run was asked to go on until the cycle repeats (--until-periodic).
+    pub until_periodic: bool,
+    pub periodic_reached: bool,
+    pub periodic_last_change: Option<f64>,
+    /// Transverse nodes, couplings, rod bodies.
+    pub nodes: usize,
+    pub couplings: usize,
+    pub rods: usize,
+    pub impacts_in_cycle: u64,
+    /// The seed's Table 1: contact force over the recorded cycle.
+    pub table1: &'a CycleTable,
+    pub couplings_touching_in_cycle: usize,
+    pub largest_coupling_side_load_n: f64,
+    pub largest_mean_coupling_side_load_n: f64,
+    /// The seed's Tables 2 and 3 at each --snapshot.
+    pub snapshots: &'a [SnapshotTable],
+    /// The seed's Table 4 at each --monitor.
+    pub monitors: &'a [MonitorTable],
+    pub wear: Option<WearSummary>,
+}
+
+/// The contact rule as written on the command line and in summaries.
+pub fn contact_rule_name(rule: ContactForceRule) -> &'static str {
+    match rule {
+        ContactForceRule::Physical => "physical",
+        ContactForceRule::Paper => "paper",
+    }
+}
+
+impl<'a> SimulateModelSummary<'a> {
+    pub fn new(r: &'a RunResult) -> Self {
+        let couplings = &r.coupling_side_loads;
+        SimulateModelSummary {
+            model: r.model.number(),
+            contact_rule: contact_rule_name(r.contact_rule),
+            time_step_s: r.time_step_s,
+            period_s: r.period_s,
+            cycles: r.cycles,
+            until_periodic: r.periodic.required,
+            periodic_reached: r.periodic.reached,
+            periodic_last_change: r.periodic.last_change,
+            nodes: r.nodes.len(),
+            couplings: couplings.len(),
+            rods: r.rod_side_loads.len(),
+            impacts_in_cycle: r.impacts,
+            table1: &r.cycle_table,
+            couplings_touching_in_cycle: couplings
+                .iter()
+                .filter(|c| c.contact_fraction > 0.0)
+                .count(),
+            largest_coupling_side_load_n: couplings.iter().map(|c| c.max_n).fold(0.0, f64::max),
+            largest_mean_coupling_side_load_n: couplings
+                .iter()
+                .map(|c| c.mean_n)
+                .fold(0.0, f64::max),
+            snapshots: &r.snapshot_tables,
+            monitors: &r.monitor_tables,
+            wear: r.wear.as_ref().map(|w| WearSummary {
+                tubing_life_years: w.tubing_life_years,
+                critical_md_m: w.critical.as_ref().map(|c| c.md),
+                critical_depth_after_one_year_m: w
+                    .critical
+                    .as_ref()
+                    .map(|c| c.depth_after_one_year),
+            }),
+        }
+    }
+}
+
+/// summary.json of `rodwear simulate`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulateSummary<'a> {
+    pub well: &'a str,
+    pub models: Vec<SimulateModelSummary<'a>>,
+    /// Models 2 and 3 against model 1 (with --model all).
+    pub comparison: Option<&'a ModelComparison>,
+}
+
+impl<'a> SimulateSummary<'a> {
+    pub fn new(
+        well: &'a str,
+        results: &'a [RunResult],
+        comparison: Option<&'a ModelComparison>,
+    ) -> Self {
+        SimulateSummary {
+            well,
+            models: results.iter().map(SimulateModelSummary::new).collect(),
+            comparison,
+        }
+    }
+
+    /// Pretty JSON with the keys of every object in alphabetical order (as summary.json has
+    /// always been written).
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(&serde_json::to_value(self)?)
+    }
+}
+
+/// An MD range, m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MdRange {
+    pub top_md_m: f64,
+    pub bottom_md_m: f64,
+}
+
+/// summary.json of `rodwear longitudinal`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LongitudinalSummary<'a> {
+    pub well: &'a str,
+    pub peak_polished_rod_load_n: f64,
+    pub min_polished_rod_load_n: f64,
+    pub polished_rod_stroke_m: f64,
+    pub pump_stroke_m: f64,
+    pub delivered_plunger_travel_m: f64,
+    pub peak_pump_load_n: f64,
+    pub min_pump_load_n: f64,
+    pub period_s: f64,
+    pub time_step_s: f64,
+    /// Rows of cards.csv.
+    pub record_count: usize,
+    pub cycles_run: u32,
+    pub converged: bool,
+    /// Relative change between the last two cycles; null where not finite.
+    pub last_cycle_change: Option<f64>,
+    pub periodic_tolerance: f64,
+    /// Energy balance of the periodic cycle, J.
+    pub energy: EnergyBalance,
+    /// Where the effective force goes below zero at some time of the cycle (null: never).
+    pub effective_compression: Option<MdRange>,
+    /// Where the true force goes below zero (null: never).
+    pub true_compression: Option<MdRange>,
+    pub notes: &'static str,
+}
+
+impl<'a> LongitudinalSummary<'a> {
+    pub fn new(well: &'a Well, c: &PeriodicCycle) -> Self {
+        let env = c.envelope();
+        let range = |r: Option<(f64, f64)>| {
+            r.map(|(top_md_m, bottom_md_m)| MdRange {
+                top_md_m,
+                bottom_md_m,
+            })
+        };
+        let pump_loads = c.pump_load();
+        LongitudinalSummary {
+            well: &well.name,
+            peak_polished_rod_load_n: c.peak_polished_rod_load(),
+            min_polished_rod_load_n: c.min_polished_rod_load(),
+            polished_rod_stroke_m: c.stroke(),
+            pump_stroke_m: c.pump_stroke(),
+            delivered_plunger_travel_m: c.delivered_travel,
+            peak_pump_load_n: pump_loads.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)),
+            min_pump_load_n: pump_loads.iter().fold(f64::INFINITY, |m, v| m.min(*v)),
+            period_s: c.period(),
+            time_step_s: c.time_step,
+            record_count: c.len(),
+            cycles_run: c.cycles_run,
+            converged: c.converged,
+            last_cycle_change: Some(c.last_change).filter(|v| v.is_finite()),
+            periodic_tolerance: well.longitudinal.periodic_tolerance,
+            energy: c.energy,
+            effective_compression: range(env.compression_range(true)),
+            true_compression: range(env.compression_range(false)),
+            notes: "Loads in N, tension positive. Polished-rod load is a true force; pump load and the effective columns are effective forces (true + fluid pressure x rod area), which govern buckling and side load. md_m of axial.csv is the MD of each rod node at the bottom of the stroke (eq. 16 with u_s = S).",
+        }
+    }
+
+    /// Pretty JSON, keys in alphabetical order (as summary.json has always been written).
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(&serde_json::to_value(self)?)
+    }
+}
