@@ -13,12 +13,14 @@
 //!
 //! Files of a run folder (all deterministic, no timings, so they are byte-identical whatever
 //! `--jobs`): `summary.json`, `nodes.csv` (per-node statistics of the recorded cycle),
-//! `side_loads.csv` (per coupling and rod body), `wear.csv` (per tubing MD bin).
+//! `side_loads.csv` (per coupling and rod body), `wear_by_depth.csv` (per tubing MD bin): the
+//! tables of `rodwear_output::table`, numbers in the shortest form that reads back bit for bit.
 
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::Path;
 
+use rodwear_output::table::{NodesTable, SideLoadTable, Table, WearByDepthTable};
 use rodwear_sim::{RunResult, SimOptions};
 use rodwear_well::{ContactBody, InputError, Well};
 use serde::Serialize;
@@ -26,7 +28,6 @@ use serde::Serialize;
 use crate::manifest::{Cycles, Manifest, RunSpec};
 use crate::overrides::apply;
 use crate::runner::{Prepared, RunError, RunMetrics, Runner};
-use crate::table::fmt_num;
 
 /// Runs `rodwear_sim::run` with default options (no snapshots or monitors), the manifest's
 /// cycles. `Cycles::Periodic` runs transverse cycles until the cycle repeats
@@ -316,59 +317,23 @@ fn write_outputs(
         serde_json::to_vec_pretty(&summary)?,
     )?;
 
-    let mut w = csv::Writer::from_path(dir.join("nodes.csv"))?;
-    for n in &r.node_stats {
-        w.serialize(n)?;
-    }
-    w.flush()?;
-
-    let mut w = csv::Writer::from_path(dir.join("side_loads.csv"))?;
-    w.write_record([
-        "body",
-        "number",
-        "x_m",
-        "mean_side_load_n",
-        "max_side_load_n",
-        "contact_fraction",
-    ])?;
-    for (body, list) in [
-        ("coupling", &r.coupling_side_loads),
-        ("rod", &r.rod_side_loads),
-    ] {
-        for s in list {
-            w.write_record([
-                body.to_string(),
-                s.number.to_string(),
-                fmt_num(s.x_m),
-                fmt_num(s.mean_n),
-                fmt_num(s.max_n),
-                fmt_num(s.contact_fraction),
-            ])?;
-        }
-    }
-    w.flush()?;
-
+    // The same tables as rodwear simulate and rodwear report, numbers read back bit for bit.
+    fs::write(
+        dir.join("nodes.csv"),
+        NodesTable(&r.node_stats).to_csv_exact(),
+    )?;
+    let side_loads = SideLoadTable::Both {
+        couplings: &r.coupling_side_loads,
+        rods: &r.rod_side_loads,
+    };
+    fs::write(dir.join("side_loads.csv"), side_loads.to_csv_exact())?;
     if let Some(wear) = &r.wear {
-        let mut w = csv::Writer::from_path(dir.join("wear.csv"))?;
-        w.write_record([
-            "md_m",
-            "energy_per_year_j",
-            "groove_area_per_year_m2",
-            "angle_from_high_side_deg",
-            "depth_after_one_year_m",
-            "life_years",
-        ])?;
-        for b in &wear.bins {
-            w.write_record([
-                fmt_num(b.md),
-                fmt_num(b.energy_per_year),
-                fmt_num(b.area_per_year),
-                fmt_num(b.angle_from_high_side.to_degrees()),
-                fmt_num(b.depth_after_one_year),
-                b.life_years.map(fmt_num).unwrap_or_default(),
-            ])?;
-        }
-        w.flush()?;
+        let table = WearByDepthTable {
+            wear,
+            year: 1.0,
+            guided: None,
+        };
+        fs::write(dir.join("wear_by_depth.csv"), table.to_csv_exact())?;
     }
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! batch.csv and batch.json: one row per run in manifest order, written atomically.
 //!
-//! batch.csv columns: `run` (1-based position in the expanded manifest), `run_id`, `well` (as
+//! batch.csv columns (`rodwear_output::table::BATCH_COLUMNS`): `run` (1-based position in the expanded manifest), `run_id`, `well` (as
 //! written in the manifest), one column per input that differs between runs (the manifest's
 //! value as written, empty where the well's own value is used), `tubing_life_years`,
 //! `critical_md_m`, `peak_polished_rod_load_n`, `max_side_load_n`, `status` (`ok`, `failed`,
@@ -16,6 +16,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use rodwear_output::table::BATCH_COLUMNS;
 use serde::{Deserialize, Serialize};
 
 use crate::manifest::{Manifest, Shard};
@@ -54,22 +55,13 @@ pub struct RunRecord {
     pub wall_time_s: f64,
 }
 
-/// The columns of batch.csv for a manifest.
+/// The columns of batch.csv for a manifest: [`BATCH_COLUMNS`] with the manifest's varying
+/// inputs (named as in the manifest) after `well`.
 pub fn header(manifest: &Manifest) -> Vec<String> {
-    let mut h: Vec<String> = vec!["run".into(), "run_id".into(), "well".into()];
+    let (ids, results) = BATCH_COLUMNS.split_at(3);
+    let mut h: Vec<String> = ids.iter().map(|c| c.name.to_string()).collect();
     h.extend(manifest.varying.iter().cloned());
-    h.extend(
-        [
-            "tubing_life_years",
-            "critical_md_m",
-            "peak_polished_rod_load_n",
-            "max_side_load_n",
-            "status",
-            "error",
-            "wall_time_s",
-        ]
-        .map(String::from),
-    );
+    h.extend(results.iter().map(|c| c.name.to_string()));
     h
 }
 
@@ -210,4 +202,23 @@ pub fn write_tables(
     // batch.json first: a reader that finds batch.csv finds its description too.
     write_atomic(&out.join("batch.json"), &json)?;
     write_atomic(&out.join("batch.csv"), &csv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_result_columns_are_the_documented_ones() {
+        let m = RunMetrics {
+            tubing_life_years: 1.0,
+            critical_md_m: None,
+            peak_polished_rod_load_n: 1.0,
+            max_side_load_n: 1.0,
+        };
+        let names: Vec<&str> = m.columns().iter().map(|c| c.0).collect();
+        let documented: Vec<&str> = BATCH_COLUMNS[3..7].iter().map(|c| c.name).collect();
+        assert_eq!(names, documented);
+        assert_eq!(BATCH_COLUMNS[9].name, TIMING_COLUMNS[0]);
+    }
 }

@@ -454,7 +454,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     // Contact map.
     section(&mut o, "contactmap", "Contact force over depth and time");
     let m = &input.run.contact_map;
-    let (mx, my, mv) = pool_map(&m.time, &m.x, &m.force_per_length, 80, 60);
+    let (mx, my, mv) = pool_map(&m.times_s, &m.x_m, &m.force_by_node(), 80, 60);
     if !mx.is_empty() {
         figure(
             &mut o,

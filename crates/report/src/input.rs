@@ -1,6 +1,7 @@
 //! What a report is made from: plain data, independent of how it was computed (the sim
 //! pipeline in [`crate::pipeline`] fills it; tests fill it with synthetic data).
 
+pub use rodwear_sim::ContactMap;
 use rodwear_wear::WearResult;
 use rodwear_well::{GuideSpec, Well};
 
@@ -46,17 +47,6 @@ pub struct AxialRow {
     pub mean: f64,
 }
 
-/// Contact force per length over time and rod position.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct ContactMap {
-    /// Sample times, s (increasing).
-    pub time: Vec<f64>,
-    /// Rod coordinates of the rows, m (increasing).
-    pub x: Vec<f64>,
-    /// `force_per_length[ix_row * time.len() + it]`, N/m.
-    pub force_per_length: Vec<f64>,
-}
-
 /// Options of the report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportOptions {
@@ -77,6 +67,7 @@ pub struct RunView {
     pub period: f64,
     pub cards: Cards,
     pub axial: Vec<AxialRow>,
+    /// Contact force per length over time and rod position, pooled to at most 80 x 60.
     pub contact_map: ContactMap,
     pub wear: WearResult,
 }

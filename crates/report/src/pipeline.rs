@@ -6,7 +6,7 @@ use rodwear_well::{InputError, Trajectory, TransverseModel, Well};
 
 use crate::guides::{recommend, side_load_per_coupling};
 use crate::input::{
-    AxialRow, Cards, ContactMap, GuidedRun, ReportInput, ReportOptions, RunView, TrajectoryRow,
+    AxialRow, Cards, GuidedRun, ReportInput, ReportOptions, RunView, TrajectoryRow,
 };
 
 /// Why a report could not be made.
@@ -183,7 +183,7 @@ fn run_view(run: RunResult) -> Result<RunView, ReportError> {
                 .unwrap_or(f64::NAN),
         })
         .collect();
-    let (time, x, force_per_length) = run.contact_map.downsample(80, 60);
+    let contact_map = run.contact_map.downsampled(80, 60);
     let wear = run
         .wear
         .ok_or_else(|| ReportError::NoWear(run.well_name.clone()))?;
@@ -193,11 +193,7 @@ fn run_view(run: RunResult) -> Result<RunView, ReportError> {
         period: run.period_s,
         cards,
         axial,
-        contact_map: ContactMap {
-            time,
-            x,
-            force_per_length,
-        },
+        contact_map,
         wear,
     })
 }

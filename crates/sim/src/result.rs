@@ -25,7 +25,7 @@ pub struct SideLoad {
 }
 
 /// The contact force of every node at fixed sample times of the recorded cycle.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ContactMap {
     /// Sample times, s from the cycle start.
     pub times_s: Vec<f64>,
@@ -63,6 +63,36 @@ impl ContactMap {
             }
         }
         (times, xs, values)
+    }
+
+    /// [`ContactMap::downsample`] as a map of its own (the report keeps this small one):
+    /// the pooled forces, which are `f32` values, and no distances.
+    pub fn downsampled(&self, max_times: usize, max_nodes: usize) -> ContactMap {
+        let (times_s, x_m, node_major) = self.downsample(max_times, max_nodes);
+        let (nt, nx) = (times_s.len(), x_m.len());
+        let mut force_n_per_m = vec![0.0f32; nt * nx];
+        for (i, row) in node_major.chunks(nt.max(1)).enumerate() {
+            for (k, &v) in row.iter().enumerate() {
+                force_n_per_m[k * nx + i] = v as f32;
+            }
+        }
+        ContactMap {
+            times_s,
+            x_m,
+            force_n_per_m,
+            distance_m: Vec::new(),
+        }
+    }
+
+    /// The forces node by node, `[node][time]` (the layout of plots with time across and
+    /// depth down), N/m.
+    pub fn force_by_node(&self) -> Vec<f64> {
+        let (nt, nx) = (self.times_s.len(), self.x_m.len());
+        let mut v = Vec::with_capacity(nt * nx);
+        for i in 0..nx {
+            v.extend((0..nt).map(|k| f64::from(self.force_n_per_m[k * nx + i])));
+        }
+        v
     }
 }
 

@@ -14,7 +14,7 @@
 use std::path::{Path, PathBuf};
 
 use rodwear_output::table::{
-    is_simulate_output, MonitorSeriesTable, NodesTable, SideLoadTable, SimulateSummary,
+    remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable, SideLoadTable, SimulateSummary,
     SnapshotNodesTable, Table,
 };
 use rodwear_report::paper::{self, PaperCommand};
@@ -150,19 +150,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let r = rodwear_sim::run(&well, &o, &mut |_| {}).map_err(sim_failed)?;
         results.push(r);
     }
-    let comparison = if results.len() > 1 {
-        Some(compare(&results))
-    } else {
-        None
-    };
+    let comparison = (results.len() > 1).then(|| compare(&results));
 
     let mut out = OutputDir::new(&args.out)?;
     for r in &results {
-        let sfx = if results.len() > 1 {
-            format!("_model{}", r.model.number())
-        } else {
-            String::new()
-        };
+        let many = results.len() > 1;
+        let sfx = many.then(|| format!("_model{}", r.model.number()));
+        let sfx = sfx.unwrap_or_default();
         write_model(&mut out, r, &sfx)?;
     }
     let summary = SimulateSummary::new(&well.name, &results, comparison.as_ref());
@@ -207,31 +201,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         _ => None,
     };
     let written = out.commit()?;
-    remove_stale(&args.out, &written)?;
+    remove_stale_simulate_outputs(&args.out, &written)?;
     for path in written {
         println!("wrote {}", path.display());
     }
     if let (Some(path), Some(text)) = (&args.paper_comparison, comparison_text) {
         write_whole(path, &text)?;
         println!("wrote {}", path.display());
-    }
-    Ok(())
-}
-
-/// Remove the files an earlier `rodwear simulate` left in `out` that this run did not write
-/// (other models, snapshots or monitors), so that the folder holds one run's outputs and
-/// matches its summary.json. Other files in the folder are left alone.
-fn remove_stale(out: &Path, written: &[PathBuf]) -> Result<(), CliError> {
-    let keep: Vec<&std::ffi::OsStr> = written.iter().filter_map(|p| p.file_name()).collect();
-    for entry in std::fs::read_dir(out)? {
-        let entry = entry?;
-        let name = entry.file_name();
-        let stale = name.to_str().is_some_and(is_simulate_output)
-            && !keep.contains(&name.as_os_str())
-            && entry.file_type()?.is_file();
-        if stale {
-            std::fs::remove_file(entry.path())?;
-        }
     }
     Ok(())
 }

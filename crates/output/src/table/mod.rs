@@ -22,7 +22,8 @@ pub use report::{
     ReportCouplingsTable, WearByDepthTable,
 };
 pub use simulate::{
-    is_simulate_output, MonitorSeriesTable, NodesTable, SideLoadTable, SnapshotNodesTable,
+    is_simulate_output, remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable,
+    SideLoadTable, SnapshotNodesTable,
 };
 pub use summary::{
     contact_rule_name, LongitudinalSummary, MdRange, SimulateModelSummary, SimulateSummary,
@@ -68,6 +69,9 @@ pub enum Cell {
     /// The shortest decimal that reads back to the same `f64`, plain between 1e-3 and 1e7
     /// and in exponent notation (`2e-11`) outside ([`show`]).
     Show(f64),
+    /// Rounded to 8 significant digits, then as [`Cell::Show`]; empty when not finite (the
+    /// report's tables).
+    Sig8(f64),
     /// `true` / `false`.
     Bool(bool),
     /// An empty cell: no value (no contact, an infinite life).
@@ -75,17 +79,15 @@ pub enum Cell {
 }
 
 impl Cell {
-    /// `Show` of the value rounded to 8 significant digits; empty when not finite (the
-    /// report's tables).
-    pub fn sig8(x: f64) -> Cell {
-        if x.is_finite() {
-            Cell::Show(sig(x, 8))
-        } else {
-            Cell::Empty
+    fn write(&self, out: &mut String, exact: bool) {
+        if exact {
+            // Every number in the shortest form that reads back to the same f64 (`inf` for
+            // an infinite value), whatever the table's display format.
+            if let Cell::Fixed(v, _) | Cell::Exp(v, _) | Cell::Show(v) | Cell::Sig8(v) = self {
+                let _ = write!(out, "{v}");
+                return;
+            }
         }
-    }
-
-    fn write(&self, out: &mut String) {
         let _ = match self {
             Cell::Int(v) => write!(out, "{v}"),
             Cell::Text(t) => {
@@ -98,6 +100,8 @@ impl Cell {
             Cell::Fixed(v, n) => write!(out, "{v:.n$}"),
             Cell::Exp(v, n) => write!(out, "{v:.n$e}"),
             Cell::Show(v) => write!(out, "{}", show(*v)),
+            Cell::Sig8(v) if v.is_finite() => write!(out, "{}", show(sig(*v, 8))),
+            Cell::Sig8(_) => Ok(()),
             Cell::Bool(b) => write!(out, "{b}"),
             Cell::Empty => Ok(()),
         };
@@ -146,23 +150,33 @@ pub trait Table {
 
     /// The whole table as CSV text: the header, then one line per row, each ended by `\n`.
     fn to_csv(&self) -> String {
-        let mut s = String::new();
-        s.push_str(&self.header().join(","));
-        s.push('\n');
-        let mut cells = Vec::new();
-        for i in 0..self.len() {
-            cells.clear();
-            self.row(i, &mut cells);
-            for (k, c) in cells.iter().enumerate() {
-                if k > 0 {
-                    s.push(',');
-                }
-                c.write(&mut s);
-            }
-            s.push('\n');
-        }
-        s
+        csv_text(self, false)
     }
+
+    /// The same table with every number in the shortest form that reads back bit for bit
+    /// (the per-run tables of `rodwear batch`, meant to be read by programs).
+    fn to_csv_exact(&self) -> String {
+        csv_text(self, true)
+    }
+}
+
+fn csv_text<T: Table + ?Sized>(t: &T, exact: bool) -> String {
+    let mut s = String::new();
+    s.push_str(&t.header().join(","));
+    s.push('\n');
+    let mut cells = Vec::new();
+    for i in 0..t.len() {
+        cells.clear();
+        t.row(i, &mut cells);
+        for (k, c) in cells.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            c.write(&mut s, exact);
+        }
+        s.push('\n');
+    }
+    s
 }
 
 /// A table as documented: its file name, what a row is, and every column it can have.
@@ -188,12 +202,14 @@ pub fn catalogue() -> Vec<TableDoc> {
         simulate::NODES_DOC,
         simulate::COUPLINGS_DOC,
         simulate::RODS_DOC,
+        simulate::SIDE_LOADS_DOC,
         simulate::SNAPSHOT_DOC,
         simulate::MONITOR_DOC,
         report::WEAR_BY_DEPTH_DOC,
         report::COUPLINGS_DOC,
         report::CRITICAL_DEPTHS_DOC,
         report::GUIDES_DOC,
+        report::BATCH_WEAR_DOC,
         BATCH_DOC,
     ]
 }
@@ -223,6 +239,7 @@ pub const DIMENSIONLESS: &[&str] = &[
     "kind",
     "coupling",
     "rod",
+    "number",
     "rank",
     "in_contact",
     "contact_fraction",
@@ -334,7 +351,7 @@ mod tests {
             Cell::Text("a,b".into()),
             Cell::Empty,
         ] {
-            c.write(&mut s);
+            c.write(&mut s, false);
             s.push('|');
         }
         assert_eq!(s, "1.500|1.124652e-2|2e-11|351|\"a,b\"||");

@@ -1,5 +1,5 @@
 //! The CSV tables of `rodwear report`. Numbers are rounded to 8 significant digits and
-//! printed in the shortest form that reads back to the rounded value ([`Cell::sig8`]).
+//! printed in the shortest form that reads back to the rounded value ([`Cell::Sig8`]).
 
 use rodwear_wear::WearResult;
 
@@ -25,6 +25,13 @@ pub(super) const WEAR_BY_DEPTH_DOC: TableDoc = TableDoc {
     columns: WEAR_BY_DEPTH_COLUMNS,
 };
 
+pub(super) const BATCH_WEAR_DOC: TableDoc = TableDoc {
+    file: "runs/<run id>/wear_by_depth.csv",
+    written_by: "rodwear batch",
+    row: "one MD bin of tubing, as the report's wear_by_depth.csv after one year (no guide columns), numbers read back bit for bit",
+    columns: WEAR_BY_DEPTH_COLUMNS.split_at(8).0,
+};
+
 /// wear_by_depth.csv: tubing wear per MD bin, with the guided re-run where there is one.
 pub struct WearByDepthTable<'a> {
     pub wear: &'a WearResult,
@@ -46,23 +53,23 @@ impl Table for WearByDepthTable<'_> {
         let b = &w.bins[k];
         let d = b.depth_after(self.year, w.bore_radius);
         c.extend([
-            Cell::sig8(b.md),
-            Cell::sig8(b.energy_per_year),
-            Cell::sig8(b.area_per_year * 1e6),
-            Cell::sig8(d * 1e3),
-            Cell::sig8(d / w.wall_thickness),
-            b.life_years.map_or(Cell::Empty, Cell::sig8),
-            Cell::sig8(b.angle_from_high_side.to_degrees()),
-            Cell::sig8(b.groove_radius * 1e3),
+            Cell::Sig8(b.md),
+            Cell::Sig8(b.energy_per_year),
+            Cell::Sig8(b.area_per_year * 1e6),
+            Cell::Sig8(d * 1e3),
+            Cell::Sig8(d / w.wall_thickness),
+            b.life_years.map_or(Cell::Empty, Cell::Sig8),
+            Cell::Sig8(b.angle_from_high_side.to_degrees()),
+            Cell::Sig8(b.groove_radius * 1e3),
         ]);
         if let Some(g) = self.guided {
             let gb = g.bins.get(k);
             c.push(gb.map_or(Cell::Empty, |b| {
-                Cell::sig8(b.depth_after(self.year, g.bore_radius) * 1e3)
+                Cell::Sig8(b.depth_after(self.year, g.bore_radius) * 1e3)
             }));
             c.push(
                 gb.and_then(|b| b.life_years)
-                    .map_or(Cell::Empty, Cell::sig8),
+                    .map_or(Cell::Empty, Cell::Sig8),
             );
         }
     }
@@ -120,13 +127,13 @@ impl Table for ReportCouplingsTable {
         let r = &self.0[i];
         c.extend([
             Cell::Int(r.number as i64),
-            Cell::sig8(r.md_m),
-            Cell::sig8(r.mean_md_m),
-            Cell::sig8(r.mean_joint_side_load_n),
-            Cell::sig8(r.mean_joint_side_load_n / N_PER_LBF),
-            Cell::sig8(r.max_contact_force_n_per_m),
-            Cell::sig8(r.contact_fraction),
-            Cell::sig8(r.radial_wear_m_per_year * 1e3),
+            Cell::Sig8(r.md_m),
+            Cell::Sig8(r.mean_md_m),
+            Cell::Sig8(r.mean_joint_side_load_n),
+            Cell::Sig8(r.mean_joint_side_load_n / N_PER_LBF),
+            Cell::Sig8(r.max_contact_force_n_per_m),
+            Cell::Sig8(r.contact_fraction),
+            Cell::Sig8(r.radial_wear_m_per_year * 1e3),
             Cell::Bool(r.guided),
             Cell::Bool(r.above_guide_threshold),
         ]);

@@ -1,5 +1,7 @@
 //! The tables of `rodwear simulate` (and the per-run tables of `rodwear batch`).
 
+use std::path::{Path, PathBuf};
+
 use rodwear_sim::{MonitorSeries, NodeStats, SideLoad, Snapshot, TransverseNode};
 
 use super::{col, Cell, Column, Table, TableDoc};
@@ -105,16 +107,52 @@ pub(super) const RODS_DOC: TableDoc = TableDoc {
     columns: ROD_COLUMNS,
 };
 
-/// couplings.csv or rods.csv: side load per coupling or per rod body.
+const SIDE_LOADS_COLUMNS: &[Column] = &[
+    col("kind", "", "`coupling` or `rod` (rod body)."),
+    col(
+        "number",
+        "",
+        "Coupling or rod body number, from 1 at the top of the string.",
+    ),
+    SIDE_LOAD_COMMON[0],
+    SIDE_LOAD_COMMON[1],
+    SIDE_LOAD_COMMON[2],
+    SIDE_LOAD_COMMON[3],
+];
+
+const SIDE_LOAD_COMMON: [Column; 4] = {
+    let c = side_load_columns("", "");
+    [c[1], c[2], c[3], c[4]]
+};
+
+pub(super) const SIDE_LOADS_DOC: TableDoc = TableDoc {
+    file: "runs/<run id>/side_loads.csv",
+    written_by: "rodwear batch",
+    row: "one coupling, then one rod body: couplings.csv and rods.csv of rodwear simulate in one table, numbers read back bit for bit",
+    columns: SIDE_LOADS_COLUMNS,
+};
+
+/// couplings.csv or rods.csv: side load per coupling or per rod body; or both in one table
+/// (a `kind` column first: the per-run side_loads.csv of `rodwear batch`).
 pub enum SideLoadTable<'a> {
     Couplings(&'a [SideLoad]),
     Rods(&'a [SideLoad]),
+    Both {
+        couplings: &'a [SideLoad],
+        rods: &'a [SideLoad],
+    },
 }
 
 impl SideLoadTable<'_> {
-    fn loads(&self) -> &[SideLoad] {
+    /// Row `i`: (kind, load).
+    fn get(&self, i: usize) -> (&'static str, &SideLoad) {
         match self {
-            SideLoadTable::Couplings(l) | SideLoadTable::Rods(l) => l,
+            SideLoadTable::Couplings(l) => ("coupling", &l[i]),
+            SideLoadTable::Rods(l) => ("rod", &l[i]),
+            SideLoadTable::Both { couplings, rods } => match couplings.get(i) {
+                Some(c) => ("coupling", c),
+                None => ("rod", &rods[i - couplings.len()]),
+            },
         }
     }
 }
@@ -124,13 +162,20 @@ impl Table for SideLoadTable<'_> {
         match self {
             SideLoadTable::Couplings(_) => COUPLING_COLUMNS.to_vec(),
             SideLoadTable::Rods(_) => ROD_COLUMNS.to_vec(),
+            SideLoadTable::Both { .. } => SIDE_LOADS_COLUMNS.to_vec(),
         }
     }
     fn len(&self) -> usize {
-        self.loads().len()
+        match self {
+            SideLoadTable::Couplings(l) | SideLoadTable::Rods(l) => l.len(),
+            SideLoadTable::Both { couplings, rods } => couplings.len() + rods.len(),
+        }
     }
     fn row(&self, i: usize, c: &mut Vec<Cell>) {
-        let l = &self.loads()[i];
+        let (kind, l) = self.get(i);
+        if let SideLoadTable::Both { .. } = self {
+            c.push(Cell::Text(kind.into()));
+        }
         c.extend([
             Cell::Int(l.number as i64),
             Cell::Fixed(l.x_m, 3),
@@ -310,4 +355,22 @@ pub fn is_simulate_output(name: &str) -> bool {
         }
         _ => false,
     }
+}
+
+/// Remove the files an earlier `rodwear simulate` left in `out` that this run did not write
+/// (other models, snapshots or monitors), so that the folder holds one run's outputs and
+/// matches its summary.json. Other files in the folder are left alone.
+pub fn remove_stale_simulate_outputs(out: &Path, written: &[PathBuf]) -> std::io::Result<()> {
+    let keep: Vec<&std::ffi::OsStr> = written.iter().filter_map(|p| p.file_name()).collect();
+    for entry in std::fs::read_dir(out)? {
+        let entry = entry?;
+        let name = entry.file_name();
+        let stale = name.to_str().is_some_and(is_simulate_output)
+            && !keep.contains(&name.as_os_str())
+            && entry.file_type()?.is_file();
+        if stale {
+            std::fs::remove_file(entry.path())?;
+        }
+    }
+    Ok(())
 }

@@ -168,7 +168,7 @@ pub fn mock_wear(well: &Well, guides: &[GuideSpec], cycles: usize) -> (WearResul
     let s = well.unit.stroke;
     let (mut md, mut v, mut q, ang) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![PI; n]);
     let mut map = ContactMap::default();
-    map.x = nodes.iter().step_by(4).map(|n| n.x).collect();
+    map.x_m = nodes.iter().step_by(4).map(|n| n.x).collect();
     let mut cols: Vec<Vec<f64>> = Vec::new();
     let guided_rod: Vec<bool> = nodes
         .iter()
@@ -203,15 +203,15 @@ pub fn mock_wear(well: &Well, guides: &[GuideSpec], cycles: usize) -> (WearResul
             axial_velocity: &v,
         });
         if k % 20 == 0 {
-            map.time.push(t);
+            map.times_s.push(t);
             cols.push(q.iter().step_by(4).copied().collect());
         }
     }
-    let nt = map.time.len();
-    map.force_per_length = vec![0.0; nt * map.x.len()];
+    let nx = map.x_m.len();
+    map.force_n_per_m = vec![0.0; map.times_s.len() * nx];
     for (it, col) in cols.iter().enumerate() {
         for (ix, val) in col.iter().enumerate() {
-            map.force_per_length[ix * nt + it] = *val;
+            map.force_n_per_m[it * nx + ix] = *val as f32;
         }
     }
     (acc.finish(steps as f64 * dt), map)
