@@ -16,7 +16,7 @@ pub mod html;
 pub mod input;
 pub mod paper;
 pub mod pipeline;
-pub mod simulate_plots;
+pub mod plots;
 pub mod summary;
 
 use rodwear_output::table::{

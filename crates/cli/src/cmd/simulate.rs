@@ -6,7 +6,7 @@
 //! `couplings.csv`, `rods.csv`, `snapshot_<T>s.csv` per `--snapshot` and `monitor_<MD>m.csv`
 //! per `--monitor` (columns: `rodwear_output::table`), `summary.json`
 //! (`rodwear_output::table::SimulateSummary`: the seed's Tables 1-4, model comparison, wear)
-//! and SVG plots in the manner of the seed's Figs. 5-13 (`rodwear_report::simulate_plots`).
+//! and SVG plots in the manner of the seed's Figs. 5-13 (`rodwear_report::plots::simulate`).
 //!
 //! `--paper-comparison FILE` (with `--model all` on the paper-example well) also writes the
 //! Markdown comparison with the seed's Tables 1 and 3 (reports/paper-comparison.md).
@@ -18,7 +18,7 @@ use rodwear_output::table::{
     SnapshotNodesTable, Table,
 };
 use rodwear_report::paper::{self, PaperCommand};
-use rodwear_report::simulate_plots as plots;
+use rodwear_report::plots::simulate as plots;
 use rodwear_sim::{compare, ContactForceRule, PeriodicCriterion, RunResult, SimOptions};
 use rodwear_well::load_well;
 

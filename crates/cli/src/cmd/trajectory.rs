@@ -17,7 +17,7 @@
 use std::path::PathBuf;
 
 use rodwear_output::table::{StationsTable, Table, TrajectoryTable};
-use rodwear_plot::LinePlot;
+use rodwear_report::plots::trajectory as plots;
 use rodwear_well::units::{parse_quantity, Dimension};
 use rodwear_well::{load_well, Trajectory};
 
@@ -51,45 +51,6 @@ pub fn sample_mds(traj: &Trajectory, spacing: f64) -> Vec<f64> {
     v
 }
 
-fn plots(name: &str, traj: &Trajectory, mds: &[f64]) -> (String, String) {
-    let pts: Vec<_> = mds.iter().map(|&m| traj.at(m).position).collect();
-    let mc = traj.minimum_curvature_positions();
-    let plan = LinePlot::new(&format!("{name}: plan view"), "East (m)", "North (m)")
-        .line(
-            "smooth trajectory",
-            pts.iter().map(|p| (p.y, p.x)).collect(),
-        )
-        .markers(
-            "survey stations (minimum curvature)",
-            mc.iter().map(|p| (p.y, p.x)).collect(),
-        )
-        .equal_aspect()
-        .to_svg();
-    let last = mc[mc.len() - 1];
-    let closure = last.y.atan2(last.x);
-    let (c, s) = (closure.cos(), closure.sin());
-    let vs = |north: f64, east: f64| north * c + east * s;
-    let section = LinePlot::new(
-        &format!(
-            "{name}: vertical section (closure azimuth {:.1} deg)",
-            rodwear_well::csv_input::normalise_azimuth(closure).to_degrees()
-        ),
-        "Vertical section (m)",
-        "TVD (m)",
-    )
-    .line(
-        "smooth trajectory",
-        pts.iter().map(|p| (vs(p.x, p.y), p.z)).collect(),
-    )
-    .markers(
-        "survey stations (minimum curvature)",
-        mc.iter().map(|p| (vs(p.x, p.y), p.z)).collect(),
-    )
-    .invert_y()
-    .to_svg();
-    (plan, section)
-}
-
 pub fn run(args: &Args) -> Result<(), CliError> {
     let spacing = parse_quantity(&args.spacing, Dimension::Length)
         .map_err(|e| CliError::Usage(format!("--spacing: {e}")))?;
@@ -115,7 +76,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     out.write("trajectory.csv", table.to_csv())?;
     out.write("stations.csv", StationsTable::new(&traj).to_csv())?;
-    let (plan, section) = plots(&well.name, &traj, &mds);
+    let (plan, section) = plots::trajectory(&well.name, &traj, &mds);
     out.write("plan_view.svg", plan)?;
     out.write("vertical_section.svg", section)?;
     for path in out.commit()? {
