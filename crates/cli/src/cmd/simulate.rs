@@ -14,8 +14,8 @@
 use std::path::{Path, PathBuf};
 
 use rodwear_output::table::{
-    remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable, SideLoadTable, SimulateSummary,
-    SnapshotNodesTable, Table,
+    file_label, remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable, SideLoadTable,
+    SimulateSummary, SnapshotNodesTable, Table,
 };
 use rodwear_report::paper::{self, PaperCommand};
 use rodwear_report::plots::simulate as plots;
@@ -171,17 +171,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     // seed's tables were made with.
     let literal =
         if args.paper_comparison.is_some() && contact_rule != Some(ContactForceRule::Paper) {
-            let mut v = Vec::new();
-            for &model in &models {
-                let o = SimOptions {
-                    model: Some(model),
-                    contact_rule: Some(ContactForceRule::Paper),
-                    wear: false,
-                    ..opts.clone()
-                };
-                v.push(rodwear_sim::run(&well, &o, &mut |_| {}).map_err(sim_failed)?);
-            }
-            Some(v)
+            let paper = |model| SimOptions {
+                model: Some(model),
+                contact_rule: Some(ContactForceRule::Paper),
+                wear: false,
+                ..opts.clone()
+            };
+            let run = |&m: &_| rodwear_sim::run(&well, &paper(m), &mut |_| {}).map_err(sim_failed);
+            Some(models.iter().map(run).collect::<Result<Vec<_>, _>>()?)
         } else {
             None
         };
@@ -234,7 +231,7 @@ fn write_model(out: &mut OutputDir, r: &RunResult, sfx: &str) -> Result<(), CliE
     let rods = SideLoadTable::Rods(&r.rod_side_loads);
     out.write(&format!("rods{sfx}.csv"), rods.to_csv())?;
     for s in &r.snapshots {
-        let name = format!("snapshot_{}s{sfx}", label(s.requested_time_s));
+        let name = format!("snapshot_{}s{sfx}", file_label(s.requested_time_s));
         let table = SnapshotNodesTable {
             nodes: &r.nodes,
             snapshot: s,
@@ -243,7 +240,7 @@ fn write_model(out: &mut OutputDir, r: &RunResult, sfx: &str) -> Result<(), CliE
         out.write(&format!("{name}.svg"), plots::snapshot_plot(r, s))?;
     }
     for m in &r.monitors {
-        let name = format!("monitor_{}m{sfx}", label(m.requested_x_m));
+        let name = format!("monitor_{}m{sfx}", file_label(m.requested_x_m));
         out.write(&format!("{name}.csv"), MonitorSeriesTable(m).to_csv())?;
         out.write(&format!("{name}.svg"), plots::monitor_plot(r, m))?;
     }
@@ -251,11 +248,4 @@ fn write_model(out: &mut OutputDir, r: &RunResult, sfx: &str) -> Result<(), CliE
     out.write(&format!("distance{sfx}.svg"), plots::distance_plot(r))?;
     out.write(&format!("contact_map{sfx}.svg"), plots::map_plot(r))?;
     Ok(())
-}
-
-/// `3` -> "3", `2.5` -> "2.5", `531` -> "531" (file-name friendly).
-fn label(v: f64) -> String {
-    let s = format!("{v:.3}");
-    let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
-    s.replace('.', "p")
 }

@@ -22,7 +22,7 @@ pub use report::{
     ReportCouplingsTable, WearByDepthTable,
 };
 pub use simulate::{
-    is_simulate_output, remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable,
+    file_label, is_simulate_output, remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable,
     SideLoadTable, SnapshotNodesTable,
 };
 pub use summary::{

@@ -374,3 +374,11 @@ pub fn remove_stale_simulate_outputs(out: &Path, written: &[PathBuf]) -> std::io
     }
     Ok(())
 }
+
+/// The time or depth in a snapshot or monitor file name: `3` -> "3", `2.5` -> "2p5",
+/// `531` -> "531".
+pub fn file_label(v: f64) -> String {
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+    s.replace('.', "p")
+}
