@@ -106,6 +106,19 @@ fn simulate_report_and_batch_write_the_same_headers() {
     let wear = doc("wear_by_depth.csv");
     assert_eq!(header(&rep.join("wear_by_depth.csv")), names(&wear, 8));
     assert_eq!(header(&run.join("wear_by_depth.csv")), names(&wear, 8));
+    // Every row has a cell per column.
+    for dir in [&sim, &rep, &run] {
+        for entry in fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "csv") {
+                let text = fs::read_to_string(&path).unwrap();
+                let n = text.lines().next().unwrap().split(',').count();
+                for (i, line) in text.lines().enumerate() {
+                    assert_eq!(line.split(',').count(), n, "{}:{}", path.display(), i + 1);
+                }
+            }
+        }
+    }
     // batch.csv: the documented columns around the varying inputs (none here).
     let b = doc("batch.csv");
     assert_eq!(header(&batch.join("batch.csv")), names(&b, b.columns.len()));

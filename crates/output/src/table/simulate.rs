@@ -286,12 +286,12 @@ const MONITOR_COLUMNS: &[Column] = &[
     col(
         "u_m",
         "m",
-        "Transverse displacement along the normal of the borehole's Bishop frame.",
+        "Transverse displacement of the rod from the borehole axis along m1, the first normal of the axis' rotation-minimising (Bishop) frame.",
     ),
     col(
         "w_m",
         "m",
-        "Transverse displacement along the binormal of the borehole's Bishop frame.",
+        "Transverse displacement along m2, the second normal of that frame (u_m and w_m give distance_from_axis_m).",
     ),
     col(
         "in_contact",
