@@ -12,8 +12,6 @@
 //! batch.json describes the table: the manifest's fingerprint, the number of runs in the
 //! whole manifest, the shard, counts. `rodwear batch merge` checks it.
 
-use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use rodwear_output::table::BATCH_COLUMNS;
@@ -165,24 +163,9 @@ impl BatchMeta {
 /// Write `bytes` to `path` whole or not at all: a temporary file in the same folder, flushed
 /// and synced, then renamed over the target.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
-    let io = |e: std::io::Error| BatchError::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "file".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    {
-        let mut f = fs::File::create(&tmp).map_err(io)?;
-        f.write_all(bytes).map_err(io)?;
-        f.sync_all().map_err(io)?;
-    }
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        io(e)
+    rodwear_output::atomic::write_file(path, bytes).map_err(|e| BatchError::Io {
+        path: e.path,
+        message: e.source.to_string(),
     })
 }
 

@@ -9,8 +9,8 @@ use rodwear_wear::{crescent, life, WearResult};
 use crate::guides::{side_load_per_coupling, CouplingLoad};
 use crate::input::{ReportInput, TrajectoryRow};
 
-const PSI: f64 = 6_894.757_293_168_361;
-const LBF: f64 = 4.448_221_615_260_5;
+use rodwear_well::units::{LBF, PSI};
+
 /// Dogleg severity that makes an interval a deviation section: 1 deg / 30 m.
 pub const DEVIATION_DLS: f64 = std::f64::consts::PI / 180.0 / 30.0;
 

@@ -2,10 +2,10 @@
 //! report.html (self-contained), summary.json and CSV tables; one subfolder per well name when
 //! several wells are given. Nothing is written unless every well's report was made.
 
-use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
+use rodwear_output::progress::{eprint_lossy, Progress};
 use rodwear_report::{PipelineOptions, ReportError, Stage};
 use rodwear_well::units::{parse_quantity, Dimension};
 use rodwear_well::TransverseModel;
@@ -39,53 +39,44 @@ pub struct Args {
     pub model: Option<crate::options::Model>,
 }
 
-/// Progress on stderr: one line per phase (a live percentage on a terminal).
-struct ProgressLine {
+/// Progress of one well on stderr through the shared reporter: a bar per phase on a terminal,
+/// plain lines at 0, 25, 50, 75 and 100 % of each phase otherwise.
+struct PhaseProgress {
     label: String,
     phase: &'static str,
-    shown: i64,
-    tty: bool,
     started: Instant,
+    progress: Progress,
 }
 
-impl ProgressLine {
+impl PhaseProgress {
     fn new(label: String) -> Self {
-        ProgressLine {
+        PhaseProgress {
             label,
             phase: "",
-            shown: -1,
-            tty: std::io::stderr().is_terminal(),
             started: Instant::now(),
+            progress: Progress::stderr(0),
         }
     }
 
     fn update(&mut self, s: Stage) {
-        let pct = (s.fraction.clamp(0.0, 1.0) * 100.0).floor() as i64;
-        let mut err = std::io::stderr();
         if s.phase != self.phase {
-            if self.tty && !self.phase.is_empty() {
-                let _ = writeln!(err);
-            }
             self.phase = s.phase;
-            self.shown = -1;
+            self.progress.start(0);
         }
-        let step = if self.tty { 1 } else { 25 };
-        if pct / step != self.shown / step || self.shown < 0 {
-            self.shown = pct;
-            let t = self.started.elapsed().as_secs_f64();
-            if self.tty {
-                let _ = write!(err, "\r{}: {} {pct:3} % ({t:.1} s)", self.label, s.phase);
+        let (label, phase, t0) = (&self.label, s.phase, self.started);
+        self.progress.set_fraction(s.fraction, |tick| {
+            let pct = (s.fraction.clamp(0.0, 1.0) * 100.0).floor() as i64;
+            let t = t0.elapsed().as_secs_f64();
+            if tick.terminal {
+                format!("{label}: {phase} {pct:3} % ({t:.1} s)")
             } else {
-                let _ = writeln!(err, "{}: {} {pct} % ({t:.1} s)", self.label, s.phase);
+                format!("{label}: {phase} {pct} % ({t:.1} s)")
             }
-            let _ = err.flush();
-        }
+        });
     }
 
     fn done(&mut self) {
-        if self.tty && !self.phase.is_empty() {
-            let _ = writeln!(std::io::stderr());
-        }
+        self.progress.finish();
     }
 }
 
@@ -158,15 +149,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             well.name.clone()
         };
         let t0 = Instant::now();
-        let mut line = ProgressLine::new(label.clone());
+        let mut line = PhaseProgress::new(label.clone());
         let input = rodwear_report::prepare(well, &opts, &mut |s| line.update(s));
         line.done();
         let input = input.map_err(map_error)?;
         let files = rodwear_report::build(&input).map_err(|e| CliError::Failed(e.to_string()))?;
-        eprintln!(
-            "{label}: report made in {:.1} s",
+        eprint_lossy(&format!(
+            "{label}: report made in {:.1} s\n",
             t0.elapsed().as_secs_f64()
-        );
+        ));
         reports.push((well.name.clone(), files));
     }
     // Stage everything, then move it into place.
@@ -199,10 +190,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             dir.join("report.html").display()
         );
     }
-    eprintln!(
-        "rodwear report: {} well(s) in {:.1} s",
+    eprint_lossy(&format!(
+        "rodwear report: {} well(s) in {:.1} s\n",
         reports.len(),
         started.elapsed().as_secs_f64()
-    );
+    ));
     Ok(())
 }

@@ -215,9 +215,7 @@ fn write_whole(path: &Path, text: &str) -> Result<(), CliError> {
             std::fs::create_dir_all(dir)?;
         }
     }
-    let tmp = path.with_extension("md.tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)?;
+    rodwear_output::atomic::write_file(path, text)?;
     Ok(())
 }
 

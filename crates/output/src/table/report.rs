@@ -76,7 +76,7 @@ impl Table for WearByDepthTable<'_> {
 }
 
 /// Newtons per pound-force.
-const N_PER_LBF: f64 = 4.448_221_615_260_5;
+use rodwear_well::units::LBF as N_PER_LBF;
 
 const COUPLINGS_COLUMNS: &[Column] = &[
     col("coupling", "", "Coupling number, from 1 at the top of the string."),
