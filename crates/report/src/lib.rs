@@ -45,8 +45,8 @@ pub mod plots;
 pub mod summary;
 
 use rodwear_output::table::{
-    CriticalDepthRow, CriticalDepthsTable, GuideRow, GuidesTable, ReportCouplingRow,
-    ReportCouplingsTable, Table, WearByDepthTable,
+    CriticalDepthRow, CriticalDepthsTable, GuidesTable, ReportCouplingRow, ReportCouplingsTable,
+    Table, WearByDepthTable,
 };
 
 pub use guides::{
@@ -142,19 +142,5 @@ pub fn critical_table(s: &Summary) -> CriticalDepthsTable {
 
 /// guides.csv.
 pub fn guides_table(s: &Summary) -> GuidesTable {
-    GuidesTable(
-        s.recommended_guides
-            .iter()
-            .map(|g| GuideRow {
-                from_md_m: g.from_md_m,
-                to_md_m: g.to_md_m,
-                couplings_above_threshold: g.couplings_above_threshold,
-                max_side_load_n: g.max_side_load_n,
-                per_rod: g.per_rod,
-                guide_od_mm: g.guide_od_mm,
-                guide_length_m: g.guide_length_m,
-                guide_wear_factor_per_psi: g.guide_wear_factor_per_psi,
-            })
-            .collect(),
-    )
+    GuidesTable(s.recommended_guides.clone())
 }

@@ -9,6 +9,7 @@ use rodwear_wear::{crescent, life, WearResult};
 use crate::guides::{side_load_per_coupling, CouplingLoad};
 use crate::input::{ReportInput, TrajectoryRow};
 
+use rodwear_output::table::GuideRow;
 use rodwear_well::units::{LBF, PSI};
 
 /// Dogleg severity that makes an interval a deviation section: 1 deg / 30 m.
@@ -110,20 +111,6 @@ pub struct CriticalEntry {
     pub in_deviation_section: Option<usize>,
 }
 
-/// A recommended guide interval.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct GuideEntry {
-    /// Rod coordinate = MD at the bottom of the stroke, m.
-    pub from_md_m: f64,
-    pub to_md_m: f64,
-    pub couplings_above_threshold: usize,
-    pub max_side_load_n: f64,
-    pub per_rod: u32,
-    pub guide_od_mm: f64,
-    pub guide_length_m: f64,
-    pub guide_wear_factor_per_psi: f64,
-}
-
 /// The well re-run with the recommended guides.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WithGuides {
@@ -176,7 +163,7 @@ pub struct Summary {
     /// Least MD between two entries of `critical_depths`, m: the longest rod joint of the
     /// string, so that each entry is a different joint's groove.
     pub critical_depths_separation_m: f64,
-    pub recommended_guides: Vec<GuideEntry>,
+    pub recommended_guides: Vec<GuideRow>,
     pub with_guides: Option<WithGuides>,
 }
 
@@ -231,7 +218,7 @@ pub fn summarize(input: &ReportInput) -> Summary {
         .intervals
         .iter()
         .zip(&input.recommendation.guides)
-        .map(|(i, g)| GuideEntry {
+        .map(|(i, g)| GuideRow {
             from_md_m: r(i.from_x),
             to_md_m: r(i.to_x),
             couplings_above_threshold: i.couplings,

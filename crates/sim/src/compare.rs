@@ -32,13 +32,7 @@ pub fn compare(results: &[RunResult]) -> ModelComparison {
         let mut state_diff = Vec::new();
         for (sa, sb) in r.snapshots.iter().zip(&reference.snapshots) {
             for body in [ContactBody::Coupling, ContactBody::Rod, ContactBody::Guide] {
-                let idx: Vec<usize> = r
-                    .nodes
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, p)| p.body == body)
-                    .map(|(i, _)| i)
-                    .collect();
+                let idx = rodwear_transverse::mesh::nodes_of_body(&r.nodes, body);
                 if idx.is_empty() {
                     continue;
                 }

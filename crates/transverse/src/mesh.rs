@@ -437,6 +437,16 @@ impl Mesh {
     }
 }
 
+/// Indices of the nodes of one kind of body (couplings, rod bodies or guides), top to bottom.
+pub fn nodes_of_body(nodes: &[TransverseNode], body: ContactBody) -> Vec<usize> {
+    nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.body == body)
+        .map(|(i, _)| i)
+        .collect()
+}
+
 fn rod_node(taper: &RodTaper, t: usize, rod: usize, x: f64, big_r: f64) -> TransverseNode {
     TransverseNode {
         x,

@@ -407,13 +407,7 @@ impl SnapshotTable {
     pub fn from_snapshot(mesh: &Mesh, snap: &Snapshot) -> Vec<SnapshotTable> {
         let mut out = Vec::new();
         for body in [ContactBody::Coupling, ContactBody::Rod, ContactBody::Guide] {
-            let idx: Vec<usize> = mesh
-                .nodes()
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| p.body == body)
-                .map(|(i, _)| i)
-                .collect();
+            let idx = crate::mesh::nodes_of_body(mesh.nodes(), body);
             if idx.is_empty() {
                 continue;
             }

@@ -279,6 +279,31 @@ pub const BATCH_DOC: TableDoc = TableDoc {
     columns: BATCH_COLUMNS,
 };
 
+/// The column reference of docs/formats.md, made from [`catalogue`]: one Markdown table per
+/// output table (file, who writes it, what a row is, every column with its unit and meaning).
+/// `cargo run -p rodwear-output --example tables-doc` prints it; a test keeps the document
+/// equal to it.
+pub fn catalogue_markdown() -> String {
+    let mut s = String::new();
+    for doc in catalogue() {
+        s.push_str(&format!(
+            "#### `{}`\n\nWritten by `{}`. A row is {}.\n\n| column | unit | meaning |\n|---|---|---|\n",
+            doc.file, doc.written_by, doc.row
+        ));
+        for c in doc.columns {
+            let unit = if c.unit.is_empty() { "-" } else { c.unit };
+            s.push_str(&format!(
+                "| `{}` | {} | {} |\n",
+                c.name,
+                unit,
+                c.description.replace('|', "\\|")
+            ));
+        }
+        s.push('\n');
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -356,29 +381,4 @@ mod tests {
         }
         assert_eq!(s, "1.500|1.124652e-2|2e-11|351|\"a,b\"||");
     }
-}
-
-/// The column reference of docs/formats.md, made from [`catalogue`]: one Markdown table per
-/// output table (file, who writes it, what a row is, every column with its unit and meaning).
-/// `cargo run -p rodwear-output --example tables-doc` prints it; a test keeps the document
-/// equal to it.
-pub fn catalogue_markdown() -> String {
-    let mut s = String::new();
-    for doc in catalogue() {
-        s.push_str(&format!(
-            "#### `{}`\n\nWritten by `{}`. A row is {}.\n\n| column | unit | meaning |\n|---|---|---|\n",
-            doc.file, doc.written_by, doc.row
-        ));
-        for c in doc.columns {
-            let unit = if c.unit.is_empty() { "-" } else { c.unit };
-            s.push_str(&format!(
-                "| `{}` | {} | {} |\n",
-                c.name,
-                unit,
-                c.description.replace('|', "\\|")
-            ));
-        }
-        s.push('\n');
-    }
-    s
 }

@@ -229,9 +229,11 @@ pub(super) const GUIDES_DOC: TableDoc = TableDoc {
     columns: GUIDES_COLUMNS,
 };
 
-/// One row of guides.csv (values as rounded in summary.json).
-#[derive(Debug, Clone, PartialEq)]
+/// A recommended guide interval: one row of guides.csv and one entry of the report's
+/// `recommended_guides` in summary.json (values rounded once, as summary.json prints them).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GuideRow {
+    /// Rod coordinate = MD at the bottom of the stroke, m.
     pub from_md_m: f64,
     pub to_md_m: f64,
     pub couplings_above_threshold: usize,
