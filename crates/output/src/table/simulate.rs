@@ -232,7 +232,7 @@ pub(super) const SNAPSHOT_DOC: TableDoc = TableDoc {
     columns: SNAPSHOT_COLUMNS,
 };
 
-/// snapshot_<T>s.csv: every node at one instant.
+/// `snapshot_<T>s.csv`: every node at one instant.
 pub struct SnapshotNodesTable<'a> {
     pub nodes: &'a [TransverseNode],
     pub snapshot: &'a Snapshot,
@@ -307,7 +307,7 @@ pub(super) const MONITOR_DOC: TableDoc = TableDoc {
     columns: MONITOR_COLUMNS,
 };
 
-/// monitor_<MD>m.csv: one node over the recorded cycle.
+/// `monitor_<MD>m.csv`: one node over the recorded cycle.
 pub struct MonitorSeriesTable<'a>(pub &'a MonitorSeries);
 
 impl Table for MonitorSeriesTable<'_> {
