@@ -79,7 +79,7 @@ impl BatchOutcome {
 /// The marker written last into a run's folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunMarker {
-    /// Always `rodwear-batch-run/1`.
+    /// Always `rodwear-batch-run/2` (see `MARKER_FORMAT`).
     pub format: String,
     pub run: usize,
     pub run_id: String,
@@ -103,7 +103,11 @@ pub struct MarkerFile {
 }
 
 const MARKER: &str = "run.json";
-const MARKER_FORMAT: &str = "rodwear-batch-run/1";
+/// The layout of a run folder. `/1` folders (rodwear before the typed output tables) hold
+/// `wear.csv` and other column names; they are not reused (the fingerprint alone would match,
+/// as it covers the inputs and the version, not the file layout), so a resume across that
+/// change recomputes every run instead of leaving a folder of mixed layouts.
+const MARKER_FORMAT: &str = "rodwear-batch-run/2";
 const INPUTS: &str = "inputs.txt";
 
 impl RunMarker {

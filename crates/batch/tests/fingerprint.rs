@@ -1,5 +1,6 @@
 //! Fingerprints keep their values across implementations of SHA-256: a batch written by an
-//! earlier build still resumes (its runs are reused, not recomputed).
+//! earlier build of the same run-folder layout still resumes (its runs are reused, not
+//! recomputed). Folders of an older layout are recomputed: see `framework.rs`.
 #![allow(clippy::unwrap_used)]
 
 use std::path::Path;

@@ -315,6 +315,32 @@ fn rerun_reuses_unchanged_runs_and_recomputes_changed_or_damaged_ones() {
     assert_eq!(o.count(RunStatus::Ok), 13);
 }
 
+/// A run folder written by rodwear before the typed output tables (marker format
+/// `rodwear-batch-run/1`: `wear.csv`, old column names) has the same fingerprint as today's,
+/// but its files are of the old layout: it is recomputed, not reused into a mixed folder.
+#[test]
+fn run_folders_of_the_old_layout_are_recomputed() {
+    let t = tempfile::tempdir().unwrap();
+    let mpath = field(t.path());
+    let m = Manifest::load(&mpath).unwrap();
+    let out = t.path().join("out");
+    run_batch(&m, &FakeRunner::new(0), &out, &opts(2, Shard::ALL), &Quiet).unwrap();
+    for run in &m.runs {
+        let marker = out.join("runs").join(&run.id).join("run.json");
+        let text = fs::read_to_string(&marker).unwrap();
+        assert!(text.contains("\"rodwear-batch-run/2\""), "{text}");
+        fs::write(
+            &marker,
+            text.replace("\"rodwear-batch-run/2\"", "\"rodwear-batch-run/1\""),
+        )
+        .unwrap();
+    }
+    let again = FakeRunner::new(0);
+    let o = run_batch(&m, &again, &out, &opts(2, Shard::ALL), &Quiet).unwrap();
+    assert_eq!(again.executed(), 13);
+    assert_eq!(o.count(RunStatus::Skipped), 0);
+}
+
 #[test]
 fn a_live_writer_locks_the_output_folder_and_a_dead_one_does_not() {
     let t = tempfile::tempdir().unwrap();
