@@ -1,5 +1,20 @@
 //! `rodwear`: sucker-rod / tubing wear prediction for directional wells.
 
+/// `println!` that ignores a stdout that cannot be written (closed, `/dev/full`, a closed
+/// pipe) instead of panicking with exit status 101.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        rodwear_output::progress::print_lossy(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `eprintln!` that ignores a stderr that cannot be written, as the progress reporter does.
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        rodwear_output::progress::eprint_lossy(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod cmd;
 mod error;
 mod options;
@@ -48,7 +63,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             ExitCode::from(e.exit_code() as u8)
         }
     }

@@ -345,6 +345,15 @@ pub fn eprint_lossy(text: &str) {
     let _ = err.flush();
 }
 
+/// Write `text` to stdout as is, ignoring failures: unlike `print!`, which panics when stdout
+/// is closed, full (`>/dev/full`) or a pipe whose reader went away (`| head -1`). For the
+/// "wrote …" lines of a command whose files are already in place.
+pub fn print_lossy(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes());
+    let _ = out.flush();
+}
+
 /// A lock that a panic elsewhere does not make unusable (progress is best effort).
 fn lock<T: ?Sized>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())

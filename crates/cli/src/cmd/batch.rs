@@ -74,7 +74,7 @@ fn cli_error(e: BatchError) -> CliError {
 pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(Action::Merge(m)) = &args.action {
         let outcome = merge(&m.dirs, &m.out, m.partial).map_err(cli_error)?;
-        eprintln!(
+        errln!(
             "merged {} of {} runs from {} folders into {}",
             outcome.runs,
             outcome.total_runs,
@@ -82,7 +82,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             m.out.join("batch.csv").display()
         );
         if !outcome.missing.is_empty() {
-            eprintln!("missing runs: {:?}", outcome.missing);
+            errln!("missing runs: {:?}", outcome.missing);
         }
         return Ok(());
     }
@@ -107,8 +107,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let progress = StderrProgress::new();
     let outcome = run_batch(&manifest, &SimRunner::new(), &args.out, &options, &progress)
         .map_err(cli_error)?;
-    eprint!("{}", summary_table(&outcome.records, outcome.wall_time_s));
-    eprintln!("wrote {}", args.out.join("batch.csv").display());
+    rodwear_output::progress::eprint_lossy(&summary_table(&outcome.records, outcome.wall_time_s));
+    errln!("wrote {}", args.out.join("batch.csv").display());
     let failed = outcome.count(RunStatus::Failed);
     if failed > 0 && !args.allow_failures {
         return Err(CliError::Failed(format!(

@@ -47,7 +47,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     opts.fixed_cycles = args.cycles;
     let cycle = run_to_periodic(&well, &trajectory, &opts).map_err(failed)?;
     if !cycle.converged && args.cycles.is_none() {
-        eprintln!(
+        errln!(
             "warning: {}: not periodic after {} cycles (last relative change of the polished-rod load {:.2e}, tolerance {:.2e}); the last cycle is written",
             well.name, cycle.cycles_run, cycle.last_change, opts.tolerance
         );
@@ -65,7 +65,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.write("pump_card.svg", pump)?;
     out.write("axial_force.svg", axial)?;
     for path in out.commit()? {
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(())
 }

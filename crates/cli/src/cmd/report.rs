@@ -184,7 +184,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let md = s
             .critical_md_m
             .map_or_else(String::new, |m| format!(", critical MD {m} m"));
-        println!(
+        outln!(
             "{}: {life}{md} -> {}",
             s.well,
             dir.join("report.html").display()

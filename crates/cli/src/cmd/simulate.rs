@@ -200,11 +200,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let written = out.commit()?;
     remove_stale_simulate_outputs(&args.out, &written)?;
     for path in written {
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     if let (Some(path), Some(text)) = (&args.paper_comparison, comparison_text) {
         write_whole(path, &text)?;
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.write("plan_view.svg", plan)?;
     out.write("vertical_section.svg", section)?;
     for path in out.commit()? {
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(())
 }
