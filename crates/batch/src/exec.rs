@@ -170,8 +170,10 @@ pub fn run_batch<R: Runner>(
 
     let specs = manifest.shard(options.shard);
     observer.started(manifest.runs.len(), specs.len(), options.jobs.max(1));
+    // No more threads than runs: `--jobs 100000` on 8 runs starts 8, not 100000.
+    let workers = options.jobs.max(1).min(specs.len().max(1));
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs.max(1))
+        .num_threads(workers)
         .thread_name(|i| format!("rodwear-batch-{i}"))
         .build()
         .map_err(|e| BatchError::Io {
@@ -189,7 +191,6 @@ pub fn run_batch<R: Runner>(
     // does not depend on which worker ran what.
     let next = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<RunRecord>>> = specs.iter().map(|_| Mutex::new(None)).collect();
-    let workers = options.jobs.max(1).min(specs.len().max(1));
     pool.scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|_| loop {

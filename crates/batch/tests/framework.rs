@@ -119,6 +119,29 @@ fn jobs_1_and_2_give_identical_tables_and_files() {
     }
 }
 
+/// `--jobs` far above the number of runs starts one thread per run, not `--jobs` threads
+/// (100000 threads for 8 runs took minutes before the first run started).
+#[test]
+fn more_jobs_than_runs_start_no_more_threads_than_runs() {
+    let t = tempfile::tempdir().unwrap();
+    let m = Manifest::load(&field(t.path())).unwrap();
+    let start = Instant::now();
+    let o = run_batch(
+        &m,
+        &FakeRunner::new(0),
+        &t.path().join("out"),
+        &opts(1_000_000, Shard::ALL),
+        &Quiet,
+    )
+    .unwrap();
+    assert_eq!(o.count(RunStatus::Ok), 13);
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "{:?}",
+        start.elapsed()
+    );
+}
+
 #[test]
 fn union_of_three_shards_equals_the_unsharded_run() {
     let t = tempfile::tempdir().unwrap();
