@@ -169,9 +169,9 @@ pub fn run_batch<R: Runner>(
     fs::create_dir_all(&runs_dir).map_err(io(&runs_dir))?;
 
     let specs = manifest.shard(options.shard);
-    observer.started(manifest.runs.len(), specs.len(), options.jobs.max(1));
     // No more threads than runs: `--jobs 100000` on 8 runs starts 8, not 100000.
     let workers = options.jobs.max(1).min(specs.len().max(1));
+    observer.started(manifest.runs.len(), specs.len(), workers);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(workers)
         .thread_name(|i| format!("rodwear-batch-{i}"))
