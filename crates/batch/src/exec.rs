@@ -79,7 +79,7 @@ impl BatchOutcome {
 /// The marker written last into a run's folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunMarker {
-    /// Always `rodwear-batch-run/1`.
+    /// Always `rodwear-batch-run/2` (see `MARKER_FORMAT`).
     pub format: String,
     pub run: usize,
     pub run_id: String,
@@ -103,7 +103,11 @@ pub struct MarkerFile {
 }
 
 const MARKER: &str = "run.json";
-const MARKER_FORMAT: &str = "rodwear-batch-run/1";
+/// The layout of a run folder. `/1` folders (rodwear before the typed output tables) hold
+/// `wear.csv` and other column names; they are not reused (the fingerprint alone would match,
+/// as it covers the inputs and the version, not the file layout), so a resume across that
+/// change recomputes every run instead of leaving a folder of mixed layouts.
+const MARKER_FORMAT: &str = "rodwear-batch-run/2";
 const INPUTS: &str = "inputs.txt";
 
 impl RunMarker {
@@ -165,9 +169,11 @@ pub fn run_batch<R: Runner>(
     fs::create_dir_all(&runs_dir).map_err(io(&runs_dir))?;
 
     let specs = manifest.shard(options.shard);
-    observer.started(manifest.runs.len(), specs.len(), options.jobs.max(1));
+    // No more threads than runs: `--jobs 100000` on 8 runs starts 8, not 100000.
+    let workers = options.jobs.max(1).min(specs.len().max(1));
+    observer.started(manifest.runs.len(), specs.len(), workers);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs.max(1))
+        .num_threads(workers)
         .thread_name(|i| format!("rodwear-batch-{i}"))
         .build()
         .map_err(|e| BatchError::Io {
@@ -185,7 +191,6 @@ pub fn run_batch<R: Runner>(
     // does not depend on which worker ran what.
     let next = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<RunRecord>>> = specs.iter().map(|_| Mutex::new(None)).collect();
-    let workers = options.jobs.max(1).min(specs.len().max(1));
     pool.scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|_| loop {

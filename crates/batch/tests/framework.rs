@@ -119,6 +119,29 @@ fn jobs_1_and_2_give_identical_tables_and_files() {
     }
 }
 
+/// `--jobs` far above the number of runs starts one thread per run, not `--jobs` threads
+/// (100000 threads for 8 runs took minutes before the first run started).
+#[test]
+fn more_jobs_than_runs_start_no_more_threads_than_runs() {
+    let t = tempfile::tempdir().unwrap();
+    let m = Manifest::load(&field(t.path())).unwrap();
+    let start = Instant::now();
+    let o = run_batch(
+        &m,
+        &FakeRunner::new(0),
+        &t.path().join("out"),
+        &opts(1_000_000, Shard::ALL),
+        &Quiet,
+    )
+    .unwrap();
+    assert_eq!(o.count(RunStatus::Ok), 13);
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "{:?}",
+        start.elapsed()
+    );
+}
+
 #[test]
 fn union_of_three_shards_equals_the_unsharded_run() {
     let t = tempfile::tempdir().unwrap();
@@ -313,6 +336,32 @@ fn rerun_reuses_unchanged_runs_and_recomputes_changed_or_damaged_ones() {
     .unwrap();
     assert_eq!(forced.executed(), 13);
     assert_eq!(o.count(RunStatus::Ok), 13);
+}
+
+/// A run folder written by rodwear before the typed output tables (marker format
+/// `rodwear-batch-run/1`: `wear.csv`, old column names) has the same fingerprint as today's,
+/// but its files are of the old layout: it is recomputed, not reused into a mixed folder.
+#[test]
+fn run_folders_of_the_old_layout_are_recomputed() {
+    let t = tempfile::tempdir().unwrap();
+    let mpath = field(t.path());
+    let m = Manifest::load(&mpath).unwrap();
+    let out = t.path().join("out");
+    run_batch(&m, &FakeRunner::new(0), &out, &opts(2, Shard::ALL), &Quiet).unwrap();
+    for run in &m.runs {
+        let marker = out.join("runs").join(&run.id).join("run.json");
+        let text = fs::read_to_string(&marker).unwrap();
+        assert!(text.contains("\"rodwear-batch-run/2\""), "{text}");
+        fs::write(
+            &marker,
+            text.replace("\"rodwear-batch-run/2\"", "\"rodwear-batch-run/1\""),
+        )
+        .unwrap();
+    }
+    let again = FakeRunner::new(0);
+    let o = run_batch(&m, &again, &out, &opts(2, Shard::ALL), &Quiet).unwrap();
+    assert_eq!(again.executed(), 13);
+    assert_eq!(o.count(RunStatus::Skipped), 0);
 }
 
 #[test]
