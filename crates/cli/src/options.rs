@@ -3,6 +3,8 @@
 
 use rodwear_sim::{ContactForceRule, TransverseModel};
 
+use crate::error::CliError;
+
 /// `--model` of `rodwear simulate`: one of the seed's transverse models, or all three.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ModelChoice {
@@ -77,5 +79,17 @@ impl From<ContactRule> for ContactForceRule {
             ContactRule::Physical => ContactForceRule::Physical,
             ContactRule::Paper => ContactForceRule::Paper,
         }
+    }
+}
+
+/// Repeated `--snapshot` / `--monitor` values that would name the same output file (equal to
+/// 0.001, e.g. 1 and 1.0001) are bad input: the second would overwrite the first's files.
+pub fn distinct_file_names(opt: &str, values: &[f64], unit: &str) -> Result<(), CliError> {
+    match rodwear_output::table::colliding_labels(values) {
+        Some((a, b)) => Err(CliError::Usage(format!(
+            "{opt} {a} and {opt} {b}: both name the same output file (values are kept to \
+             0.001 {unit}); give each once"
+        ))),
+        None => Ok(()),
     }
 }

@@ -204,3 +204,22 @@ fn until_periodic_runs_until_the_cycle_repeats_and_says_so() {
     assert!(find("periodic_last_change").as_f64().unwrap() < 0.02);
     assert!(find("cycles").as_u64().unwrap() >= 3);
 }
+
+#[test]
+fn repeated_snapshot_or_monitor_naming_the_same_file_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = well("s-shaped");
+    for args in [
+        ["--snapshot", "1", "--snapshot", "1.0001"],
+        ["--monitor", "300", "--monitor", "300"],
+    ] {
+        let out = dir.path().join("out");
+        let mut all = vec![w.to_str().unwrap(), "--cycles", "1"];
+        all.extend(args);
+        let r = simulate(&all, &out);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("same output file"), "{err}");
+        assert!(!out.exists(), "{args:?}: nothing written");
+    }
+}

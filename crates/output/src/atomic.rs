@@ -131,7 +131,9 @@ impl OutputDir {
     /// name again replaces its contents.
     pub fn write(&mut self, name: &str, contents: impl AsRef<[u8]>) -> Result<(), AtomicError> {
         let staged = self.staging.path().join(name);
-        fs::write(&staged, contents).map_err(|e| AtomicError::new("write", &staged, e))?;
+        // The error names the file the user asked for; the staging folder is gone by then.
+        fs::write(&staged, contents)
+            .map_err(|e| AtomicError::new("write", &self.out.join(name), e))?;
         if !self.files.iter().any(|f| f == name) {
             self.files.push(name.to_string());
         }

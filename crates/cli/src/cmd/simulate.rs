@@ -85,6 +85,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             )));
         }
     }
+    crate::options::distinct_file_names("--snapshot", &args.snapshots, "s")?;
+    crate::options::distinct_file_names("--monitor", &args.monitors, "m")?;
     if let Some(dt) = args.time_step {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(CliError::Usage(format!(

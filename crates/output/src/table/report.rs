@@ -9,7 +9,7 @@ const WEAR_BY_DEPTH_COLUMNS: &[Column] = &[
     col("md_m", "m", "Measured depth of the middle of the tubing bin."),
     col("energy_j_per_year", "J/year", "Friction work the rod string does on the tubing in this bin per operating year."),
     col("groove_area_mm2_per_year", "mm²/year", "Cross-section area of tubing wall worn away per year (the crescent groove)."),
-    col("wall_loss_after_year_mm", "mm", "Depth of the groove after --year operating years."),
+    col("wall_loss_after_year_mm", "mm", "Depth of the groove after --year operating years of `rodwear report` (one year in `rodwear batch`)."),
     col("wall_loss_fraction_after_year", "", "That groove depth as a fraction of the tubing wall thickness."),
     col("life_years", "years", "Years until the groove reaches the allowed wall loss; empty where the bin does not wear."),
     col("angle_from_high_side_deg", "deg", "Side of the tubing the wear is on: 0 = high side, 180 = low side."),

@@ -382,3 +382,14 @@ pub fn file_label(v: f64) -> String {
     let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
     s.replace('.', "p")
 }
+
+/// The first pair of values that [`file_label`] gives the same file name (such as 1, 1.0 and
+/// 1.0001 s: `snapshot_1s.csv`), which would overwrite one another's files.
+pub fn colliding_labels(values: &[f64]) -> Option<(f64, f64)> {
+    values.iter().enumerate().find_map(|(i, &a)| {
+        values[..i]
+            .iter()
+            .find(|&&b| file_label(a) == file_label(b))
+            .map(|&b| (b, a))
+    })
+}
