@@ -60,8 +60,9 @@ pub enum Cycles {
     /// Exactly this many transverse cycles (1 is the quick look; 2 lets the first absorb
     /// the start from rest).
     Count(u32),
-    /// The simulation's default (`rodwear_sim::SimOptions::default().cycles`, 2), the same
-    /// as `rodwear simulate` without `--cycles`. The manifest's default.
+    /// Transverse cycles until the cycle repeats (`rodwear_sim::PeriodicCriterion`'s default:
+    /// per-node mean contact force within 1 % between consecutive cycles, at most 10
+    /// cycles), as `rodwear simulate --until-periodic 0.01`. The manifest's default.
     Periodic,
 }
 

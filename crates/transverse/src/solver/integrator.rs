@@ -210,7 +210,8 @@ impl TransverseSolver {
     ///   m v_t^2 / c push outwards, measured rather than estimated, without the double count
     ///   of eq. 30). Every radial velocity the restraint removes is thus booked as contact
     ///   impulse, so over a periodic state the time-mean contact force equals the load the
-    ///   wall carries exactly (momentum balance; tested with chattering couplings to 2e-4).
+    ///   wall carries exactly (momentum balance; tested with chattering couplings to 3e-5 in
+    ///   crates/transverse/tests/contact_balance.rs).
     ///   The earlier estimate, F_n = m a_r + m v_t^2/c from the end-of-step accelerations,
     ///   is sampled only at steps that end on the wall, i.e. preferentially when the node is
     ///   being pushed outward, and read 13 % high on chattering coupled strings.
