@@ -38,7 +38,7 @@ use crate::hash::Sha256;
 use crate::manifest::{Manifest, RunSpec, Shard};
 use crate::progress::Observer;
 use crate::runner::{RunError, RunMetrics, Runner};
-use crate::table::{fmt_num, write_tables, RunRecord, RunStatus};
+use crate::table::{write_tables, RunRecord, RunStatus};
 use crate::BatchError;
 
 /// How to run a batch.
@@ -79,18 +79,22 @@ impl BatchOutcome {
 /// The marker written last into a run's folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunMarker {
-    /// Always `rodwear-batch-run/2` (see `MARKER_FORMAT`).
+    /// `rodwear-batch-run/3` when written (see `MARKER_FORMAT`); `/2` markers are read too.
     pub format: String,
     pub run: usize,
     pub run_id: String,
     /// SHA-256 of the run's resolved inputs and options.
     pub inputs_sha256: String,
-    /// Metrics as text (shortest round-trip; `inf` allowed, which JSON numbers cannot hold;
-    /// empty: no value).
-    pub tubing_life_years: String,
-    pub critical_md_m: String,
-    pub peak_polished_rod_load_n: String,
-    pub max_side_load_n: String,
+    /// Metrics as JSON numbers (shortest round-trip); `null`: an infinite life, no critical
+    /// depth (as summary.json). Format `/2` wrote them as text (`"inf"`, `""`), still read.
+    #[serde(deserialize_with = "marker_num")]
+    pub tubing_life_years: Option<f64>,
+    #[serde(deserialize_with = "marker_num")]
+    pub critical_md_m: Option<f64>,
+    #[serde(deserialize_with = "marker_num")]
+    pub peak_polished_rod_load_n: Option<f64>,
+    #[serde(deserialize_with = "marker_num")]
+    pub max_side_load_n: Option<f64>,
     pub wall_time_s: f64,
     /// Every other file of the folder (relative path, bytes), sorted by path.
     pub files: Vec<MarkerFile>,
@@ -106,23 +110,42 @@ const MARKER: &str = "run.json";
 /// The layout of a run folder. `/1` folders (rodwear before the typed output tables) hold
 /// `wear.csv` and other column names; they are not reused (the fingerprint alone would match,
 /// as it covers the inputs and the version, not the file layout), so a resume across that
-/// change recomputes every run instead of leaving a folder of mixed layouts.
-const MARKER_FORMAT: &str = "rodwear-batch-run/2";
+/// change recomputes every run instead of leaving a folder of mixed layouts. `/3` differs from
+/// `/2` only in run.json's metrics (numbers and `null`, not text): `/2` folders are reused.
+const MARKER_FORMAT: &str = "rodwear-batch-run/3";
+const MARKER_FORMATS_READ: [&str; 2] = ["rodwear-batch-run/2", MARKER_FORMAT];
 const INPUTS: &str = "inputs.txt";
 
 impl RunMarker {
     fn metrics(&self) -> Option<RunMetrics> {
         Some(RunMetrics {
-            tubing_life_years: self.tubing_life_years.parse().ok()?,
-            critical_md_m: if self.critical_md_m.is_empty() {
-                None
-            } else {
-                Some(self.critical_md_m.parse().ok()?)
-            },
-            peak_polished_rod_load_n: self.peak_polished_rod_load_n.parse().ok()?,
-            max_side_load_n: self.max_side_load_n.parse().ok()?,
+            tubing_life_years: self.tubing_life_years.unwrap_or(f64::INFINITY),
+            critical_md_m: self.critical_md_m,
+            peak_polished_rod_load_n: self.peak_polished_rod_load_n?,
+            max_side_load_n: self.max_side_load_n?,
         })
     }
+}
+
+/// A marker metric: a number, `null`, or (format `/2`) text: `""` (none), `inf`, a number.
+fn marker_num<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Raw {
+        Num(f64),
+        Text(String),
+    }
+    match Option::<Raw>::deserialize(d)? {
+        None => Ok(None),
+        Some(Raw::Num(v)) => Ok(Some(v)),
+        Some(Raw::Text(t)) if t.is_empty() || t == "inf" => Ok(None),
+        Some(Raw::Text(t)) => t.parse().map(Some).map_err(serde::de::Error::custom),
+    }
+}
+
+/// JSON has no infinity: an infinite (or NaN) metric is written `null`.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
 }
 
 /// The fingerprint of a run: its resolved inputs, its cycles and the program version.
@@ -325,10 +348,10 @@ fn seal(
         run: spec.index + 1,
         run_id: spec.id.clone(),
         inputs_sha256: hash.into(),
-        tubing_life_years: fmt_num(metrics.tubing_life_years),
-        critical_md_m: metrics.critical_md_m.map(fmt_num).unwrap_or_default(),
-        peak_polished_rod_load_n: fmt_num(metrics.peak_polished_rod_load_n),
-        max_side_load_n: fmt_num(metrics.max_side_load_n),
+        tubing_life_years: finite(metrics.tubing_life_years),
+        critical_md_m: metrics.critical_md_m.and_then(finite),
+        peak_polished_rod_load_n: finite(metrics.peak_polished_rod_load_n),
+        max_side_load_n: finite(metrics.max_side_load_n),
         wall_time_s: wall,
         files,
     };
@@ -360,7 +383,7 @@ fn list_files(root: &Path, dir: &Path, out: &mut Vec<MarkerFile>) -> std::io::Re
 pub fn complete_marker(dir: &Path, hash: &str) -> Option<RunMarker> {
     let text = fs::read(dir.join(MARKER)).ok()?;
     let marker: RunMarker = serde_json::from_slice(&text).ok()?;
-    if marker.format != MARKER_FORMAT || marker.inputs_sha256 != hash {
+    if !MARKER_FORMATS_READ.contains(&marker.format.as_str()) || marker.inputs_sha256 != hash {
         return None;
     }
     for f in &marker.files {

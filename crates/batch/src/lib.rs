@@ -58,7 +58,7 @@ pub mod table;
 use std::path::PathBuf;
 
 pub use exec::{run_batch, BatchOptions, BatchOutcome};
-pub use manifest::{Cycles, Manifest, Override, RunSpec, Shard};
+pub use manifest::{Cycles, Manifest, Override, RunSpec, Shard, MAX_CYCLES};
 pub use merge::{merge, MergeOutcome};
 pub use progress::{summary_table, Observer, Quiet, StderrProgress};
 pub use runner::{Prepared, RunError, RunMetrics, Runner};

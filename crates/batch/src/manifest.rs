@@ -487,21 +487,30 @@ impl Manifest {
     }
 }
 
-const CYCLES_MESSAGE: &str = "must be a positive number of cycles or \"periodic\"";
+/// The most transverse cycles one run may ask for (manifest `cycles`, `rodwear simulate
+/// --cycles`, `rodwear report --cycles`). Statistics and wear come from the last cycle, and
+/// the motion repeats within a few cycles (`periodic` stops by 10 at most): more than 1000 adds
+/// nothing but hours of computing, and a value in the billions is a typing error, refused at
+/// once instead of running for years.
+pub const MAX_CYCLES: u32 = 1000;
+
+const CYCLES_MESSAGE: &str =
+    "must be a number of cycles from 1 to 1000 (more adds nothing: the motion repeats within \
+     a few cycles) or \"periodic\"";
 
 fn parse_cycles_str(s: &str) -> Option<Cycles> {
     if s.eq_ignore_ascii_case("periodic") {
         return Some(Cycles::Periodic);
     }
     match s.parse::<u32>() {
-        Ok(n) if n > 0 => Some(Cycles::Count(n)),
+        Ok(n) if n > 0 && n <= MAX_CYCLES => Some(Cycles::Count(n)),
         _ => None,
     }
 }
 
 fn cycles_of(e: &Entry, path: &Path) -> Result<Cycles, InputError> {
     let c = match &e.node {
-        Node::Leaf(toml::Value::Integer(n)) if *n > 0 && *n <= i64::from(u32::MAX) => {
+        Node::Leaf(toml::Value::Integer(n)) if *n > 0 && *n <= i64::from(MAX_CYCLES) => {
             u32::try_from(*n).ok().map(Cycles::Count)
         }
         Node::Leaf(toml::Value::String(s)) if s.eq_ignore_ascii_case("periodic") => {

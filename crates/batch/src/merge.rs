@@ -39,6 +39,22 @@ pub fn merge(
             "nothing to merge: name the shards' output folders",
         ));
     }
+    // Merging into one of the inputs would overwrite a shard's own batch.csv with the merged
+    // table: refused before anything is read (paths compared after resolving links).
+    if let Ok(out_real) = fs::canonicalize(out) {
+        if let Some(dir) = dirs
+            .iter()
+            .find(|d| fs::canonicalize(d).is_ok_and(|d| d == out_real))
+        {
+            return Err(input(
+                out,
+                format!(
+                    "--out is the input shard {}: merging would overwrite it; name a new folder",
+                    dir.display()
+                ),
+            ));
+        }
+    }
     let mut first: Option<(BatchMeta, PathBuf)> = None;
     let mut header: Option<csv::StringRecord> = None;
     // (run number, row, source csv)

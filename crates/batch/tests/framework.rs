@@ -351,10 +351,10 @@ fn run_folders_of_the_old_layout_are_recomputed() {
     for run in &m.runs {
         let marker = out.join("runs").join(&run.id).join("run.json");
         let text = fs::read_to_string(&marker).unwrap();
-        assert!(text.contains("\"rodwear-batch-run/2\""), "{text}");
+        assert!(text.contains("\"rodwear-batch-run/3\""), "{text}");
         fs::write(
             &marker,
-            text.replace("\"rodwear-batch-run/2\"", "\"rodwear-batch-run/1\""),
+            text.replace("\"rodwear-batch-run/3\"", "\"rodwear-batch-run/1\""),
         )
         .unwrap();
     }

@@ -93,3 +93,78 @@ pub fn distinct_file_names(opt: &str, values: &[f64], unit: &str) -> Result<(), 
         None => Ok(()),
     }
 }
+
+/// The smallest `--time-step`, s: the floor of the automatic step (the transverse solver's
+/// `min_time_step`, 10 µs). A smaller step is no more accurate in practice and multiplies the
+/// work (1e-9 s would take 10 000 times as long as the floor).
+pub const MIN_TIME_STEP_S: f64 = 1e-5;
+
+/// `--cycles N` (simulate, report): from 1 to [`rodwear_batch::MAX_CYCLES`].
+pub fn check_cycles(cycles: u32) -> Result<(), CliError> {
+    let max = rodwear_batch::MAX_CYCLES;
+    if cycles == 0 || cycles > max {
+        return Err(CliError::Usage(format!(
+            "--cycles {cycles}: must be from 1 to {max} (statistics come from the last cycle \
+             and the motion repeats within a few; more only costs time)"
+        )));
+    }
+    Ok(())
+}
+
+/// `--until-periodic`, `--snapshot`, `--monitor` and `--time-step` of `rodwear simulate`.
+pub fn check_simulate_values(
+    until_periodic: Option<f64>,
+    snapshots: &[f64],
+    monitors: &[f64],
+    time_step: Option<f64>,
+) -> Result<(), CliError> {
+    if let Some(tol) = until_periodic {
+        if !(tol > 0.0 && tol.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "--until-periodic {tol}: the tolerance must be a positive relative change, e.g. 0.01"
+            )));
+        }
+    }
+    for &t in snapshots {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(CliError::Usage(format!(
+                "--snapshot {t}: must be a time >= 0 s from the top of the stroke"
+            )));
+        }
+    }
+    for &m in monitors {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(CliError::Usage(format!(
+                "--monitor {m}: must be a rod coordinate >= 0 m"
+            )));
+        }
+    }
+    distinct_file_names("--snapshot", snapshots, "s")?;
+    distinct_file_names("--monitor", monitors, "m")?;
+    if let Some(dt) = time_step {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CliError::Usage(format!(
+                "--time-step {dt}: must be a step > 0 s"
+            )));
+        }
+        if dt < MIN_TIME_STEP_S {
+            return Err(CliError::Usage(format!(
+                "--time-step {dt}: below the smallest step, {MIN_TIME_STEP_S} s (the floor of \
+                 the automatic step; a finer step only multiplies the work)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// `--paper-comparison FILE` must name a file, not an existing folder (refused before any
+/// output is written).
+pub fn check_comparison_path(path: &std::path::Path) -> Result<(), CliError> {
+    if path.is_dir() {
+        return Err(CliError::Usage(format!(
+            "--paper-comparison {}: is a directory; name the Markdown file to write",
+            path.display()
+        )));
+    }
+    Ok(())
+}

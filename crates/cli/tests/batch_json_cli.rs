@@ -39,6 +39,11 @@ fn run_summary_life_is_a_number_or_null() {
         "{}",
         v["tubing_life_years"]
     );
+    // run.json, the completion marker, follows the same convention (null, not "inf").
+    let marker: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("runs/v/run.json")).unwrap())
+            .unwrap();
+    assert!(marker["tubing_life_years"].is_null(), "{marker}");
     // The s-shaped well wears: a positive finite number, the same as batch.csv's.
     let s = summary("s");
     let life = s["tubing_life_years"].as_f64().unwrap();

@@ -100,7 +100,10 @@ pub fn write_file_with(
 /// The files of one output folder, staged in a hidden folder inside it
 /// (`.rodwear-staging-…`) and moved into place only when [`commit`](Self::commit) is called,
 /// so an error (or a kill) before that leaves no partial output. Dropped without a commit,
-/// the staging folder is removed.
+/// the staging folder is removed. The staging folder's name holds the writer's pid
+/// (`.rodwear-staging-<pid>-<random>`): a later [`OutputDir::new`] on the same folder removes
+/// the staging folders of processes that are gone (killed before they could clean up; on
+/// Linux, where `/proc/<pid>` tells), and nothing else.
 pub struct OutputDir {
     out: PathBuf,
     staging: tempfile::TempDir,
@@ -111,8 +114,9 @@ impl OutputDir {
     /// Prepare staging inside `out` (created if needed).
     pub fn new(out: &Path) -> Result<Self, AtomicError> {
         fs::create_dir_all(out).map_err(|e| AtomicError::new("create", out, e))?;
+        remove_stale_staging(out);
         let staging = tempfile::Builder::new()
-            .prefix(".rodwear-staging-")
+            .prefix(&format!("{STAGING_PREFIX}{}-", std::process::id()))
             .tempdir_in(out)
             .map_err(|e| AtomicError::new("create", out, e))?;
         Ok(OutputDir {
@@ -155,6 +159,47 @@ impl OutputDir {
             .close()
             .map_err(|e| AtomicError::new("remove", &staging, e))?;
         Ok(written)
+    }
+}
+
+const STAGING_PREFIX: &str = ".rodwear-staging-";
+
+/// The pid in a staging folder's name `.rodwear-staging-<pid>-<random>`, if it has that shape.
+fn staging_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix(STAGING_PREFIX)?;
+    let (pid, random) = rest.split_once('-')?;
+    if random.is_empty() || pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Whether process `pid` is certainly gone: only where `/proc` is there to ask (Linux);
+/// elsewhere every process counts as alive, so nothing is removed.
+fn process_gone(pid: u32) -> bool {
+    let proc_root = Path::new("/proc");
+    cfg!(target_os = "linux")
+        && pid != std::process::id()
+        && proc_root.join("self").exists()
+        && !proc_root.join(pid.to_string()).exists()
+}
+
+/// Remove the staging folders in `out` left by dead processes (best effort: a folder that
+/// cannot be removed is left). Only real folders (not links) named as [`OutputDir`] names
+/// them are touched.
+fn remove_stale_staging(out: &Path) {
+    let Ok(entries) = fs::read_dir(out) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(staging_pid) else {
+            continue;
+        };
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        if is_dir && process_gone(pid) {
+            let _ = fs::remove_dir_all(entry.path());
+        }
     }
 }
 
@@ -237,6 +282,55 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    #[test]
+    fn output_dir_removes_staging_of_dead_processes_only() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        fs::create_dir_all(&out).unwrap();
+        // A pid above the Linux maximum (4194304) is never alive.
+        let dead = out.join(".rodwear-staging-99999999-abc123");
+        fs::create_dir_all(dead.join("inner")).unwrap();
+        fs::write(dead.join("inner/big.csv"), "partial").unwrap();
+        let alive = out.join(format!(".rodwear-staging-{}-xyz", std::process::id()));
+        fs::create_dir_all(&alive).unwrap();
+        // Not the pattern: left alone.
+        let other = [
+            ".rodwear-staging-abc",
+            ".rodwear-staging-99999999",
+            "keep.csv",
+        ];
+        fs::create_dir_all(out.join(other[0])).unwrap();
+        fs::create_dir_all(out.join(other[1])).unwrap();
+        fs::write(out.join(other[2]), "x").unwrap();
+        let mut o = OutputDir::new(&out).unwrap();
+        o.write("summary.json", "{}").unwrap();
+        o.commit().unwrap();
+        let left = names(&out);
+        let own = alive.file_name().unwrap().to_string_lossy().into_owned();
+        if cfg!(target_os = "linux") {
+            assert!(!dead.exists(), "stale staging folder left: {left:?}");
+        }
+        for keep in [own.as_str(), other[0], other[1], other[2], "summary.json"] {
+            assert!(left.iter().any(|n| n == keep), "{keep} removed: {left:?}");
+        }
+        // Our own, committed staging folder is gone; nothing else appeared.
+        assert_eq!(left.len(), if cfg!(target_os = "linux") { 5 } else { 6 });
+    }
+
+    #[test]
+    fn staging_names_carry_the_pid() {
+        let tmp = tempfile::tempdir().unwrap();
+        let o = OutputDir::new(tmp.path()).unwrap();
+        let n = names(tmp.path());
+        assert_eq!(n.len(), 1);
+        assert_eq!(staging_pid(&n[0]), Some(std::process::id()));
+        drop(o);
+        assert!(names(tmp.path()).is_empty());
+        assert_eq!(staging_pid(".rodwear-staging-12-"), None);
+        assert_eq!(staging_pid(".rodwear-staging--x"), None);
+        assert_eq!(staging_pid(".rodwear-staging-1a-x"), None);
     }
 
     #[test]

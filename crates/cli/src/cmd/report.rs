@@ -99,6 +99,7 @@ fn map_error(e: ReportError) -> CliError {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    crate::options::check_cycles(args.cycles)?;
     let model = args.model.map(TransverseModel::from);
     let guide_threshold = match &args.guide_threshold {
         None => None,

@@ -34,7 +34,12 @@ pub struct Args {
     #[arg(long)]
     pub model: Option<ModelChoice>,
     /// Transverse cycles simulated from rest; statistics come from the last.
-    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = 2,
+        allow_negative_numbers = true,
+        conflicts_with = "until_periodic"
+    )]
     pub cycles: u32,
     /// Instead of a fixed --cycles, run until the cycle repeats: per-node mean contact force
     /// within this relative change between consecutive cycles (e.g. 0.01), at most 10 cycles.
@@ -61,38 +66,15 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
-    if let Some(tol) = args.until_periodic {
-        if !(tol > 0.0 && tol.is_finite()) {
-            return Err(CliError::Usage(format!(
-                "--until-periodic {tol}: the tolerance must be a positive relative change, e.g. 0.01"
-            )));
-        }
-    }
-    if args.cycles == 0 {
-        return Err(CliError::Usage("--cycles must be at least 1".into()));
-    }
-    for &t in &args.snapshots {
-        if !(t.is_finite() && t >= 0.0) {
-            return Err(CliError::Usage(format!(
-                "--snapshot {t}: must be a time >= 0 s from the top of the stroke"
-            )));
-        }
-    }
-    for &m in &args.monitors {
-        if !(m.is_finite() && m >= 0.0) {
-            return Err(CliError::Usage(format!(
-                "--monitor {m}: must be a rod coordinate >= 0 m"
-            )));
-        }
-    }
-    crate::options::distinct_file_names("--snapshot", &args.snapshots, "s")?;
-    crate::options::distinct_file_names("--monitor", &args.monitors, "m")?;
-    if let Some(dt) = args.time_step {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(CliError::Usage(format!(
-                "--time-step {dt}: must be a step > 0 s"
-            )));
-        }
+    crate::options::check_cycles(args.cycles)?;
+    crate::options::check_simulate_values(
+        args.until_periodic,
+        &args.snapshots,
+        &args.monitors,
+        args.time_step,
+    )?;
+    if let Some(path) = &args.paper_comparison {
+        crate::options::check_comparison_path(path)?;
     }
     let well = load_well(&args.well)?;
     let models = match args.model {
