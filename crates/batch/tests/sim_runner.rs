@@ -147,3 +147,52 @@ fn an_override_that_makes_the_well_invalid_is_an_error_naming_the_override() {
         "{e}"
     );
 }
+
+#[test]
+fn overrides_past_the_limits_are_refused_at_once_naming_the_override() {
+    // A 1e-300 m node spacing once got the process OOM-killed; a stroke longer than the string
+    // (274 m) ran with exit 0. Both are refused by the parser's checks at the manifest line.
+    let m = manifest(
+        "[[run]]\nid = \"fine\"\nwell = \".\"\ntransverse.node_spacing = \"1e-300 m\"\n\
+         [[run]]\nid = \"seg\"\nwell = \".\"\nlongitudinal.segment_length = \"1 mm\"\n\
+         [[run]]\nid = \"long\"\nwell = \".\"\nunit.stroke = \"2000 m\"\n\
+         [[run]]\nid = \"wide\"\nwell = \".\"\npump.plunger_diameter = \"3 in\"\n",
+    );
+    let cases = [
+        (
+            5,
+            "transverse.node_spacing",
+            "\"1e-300 m\" is finer than 0.05 m",
+        ),
+        (
+            9,
+            "longitudinal.segment_length",
+            "\"1 mm\" is shorter than 0.5 m",
+        ),
+        (
+            13,
+            "unit.stroke",
+            "\"2000 m\" is longer than the rod string",
+        ),
+        (
+            17,
+            "pump.plunger_diameter",
+            "\"3 in\" does not fit in the tubing",
+        ),
+    ];
+    for (i, (line, field, words)) in cases.into_iter().enumerate() {
+        let t0 = std::time::Instant::now();
+        let e = match SimRunner::new().prepare(&m.runs[i]) {
+            Err(RunError::Input(e)) => e,
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("run {i} ({field}) was accepted"),
+        };
+        assert!(t0.elapsed().as_secs() < 5, "{field}: {:?}", t0.elapsed());
+        assert_eq!(
+            (e.file.as_path(), e.line, e.field.as_deref()),
+            (Path::new("m.toml"), Some(line), Some(field)),
+            "{e}"
+        );
+        assert!(e.message.starts_with(words), "{e}");
+    }
+}

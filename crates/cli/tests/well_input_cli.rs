@@ -101,3 +101,110 @@ fn a_short_taper_without_a_joint_length_is_one_joint() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("trajectory.csv").exists());
 }
+
+/// `simulate` and `report` refuse the well at once: exit 2, one message naming well.toml, the
+/// line of `key` and `field`, containing `words`, and no output written.
+fn refused_at_once(w: &Path, dir: &Path, key: &str, field: &str, words: &[&str]) {
+    let line = line_of(w, key);
+    for cmd in ["simulate", "report"] {
+        let out = dir.join(cmd);
+        let t0 = std::time::Instant::now();
+        let (code, err) = run(cmd, w, &out);
+        assert_eq!(code, Some(2), "{cmd}: {err}");
+        let last = err.lines().last().unwrap();
+        assert!(
+            last.starts_with("error: ") && last.contains(&format!("well.toml:{line}: {field}: ")),
+            "{cmd}: {err}"
+        );
+        for word in words {
+            assert!(last.contains(word), "{cmd}: {word:?} not in {err}");
+        }
+        assert!(!out.exists(), "{cmd} wrote output");
+        assert!(t0.elapsed().as_secs() < 10, "{cmd} took {:?}", t0.elapsed());
+    }
+}
+
+#[test]
+fn a_stroke_longer_than_the_rod_string_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = edited_well(dir.path(), |t| {
+        t.replacen("stroke = \"6 m\"", "stroke = \"2000 m\"", 1)
+    });
+    refused_at_once(
+        &w,
+        dir.path(),
+        "stroke",
+        "unit.stroke",
+        &["\"2000 m\"", "longer than the rod string (1305.00 m)"],
+    );
+}
+
+#[test]
+fn a_plunger_wider_than_the_tubing_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = edited_well(dir.path(), |t| {
+        t.replacen(
+            "plunger_diameter = \"38.1 mm\"",
+            "plunger_diameter = \"70 mm\"",
+            1,
+        )
+    });
+    refused_at_once(
+        &w,
+        dir.path(),
+        "plunger_diameter",
+        "pump.plunger_diameter",
+        &[
+            "\"70 mm\"",
+            "does not fit in the tubing",
+            "tubing.inner_diameter (\"62 mm\")",
+        ],
+    );
+}
+
+#[test]
+fn a_node_spacing_below_the_floor_is_refused_at_once() {
+    // 1 mm took ~17 s to fail and 1e-300 m exhausted memory: both are refused before any work.
+    for spacing in ["1 mm", "1e-300 m", "4.9 cm"] {
+        let dir = tempfile::tempdir().unwrap();
+        let w = edited_well(dir.path(), |t| {
+            t.replacen(
+                "node_spacing = \"0.5 m\"",
+                &format!("node_spacing = \"{spacing}\""),
+                1,
+            )
+        });
+        refused_at_once(
+            &w,
+            dir.path(),
+            "node_spacing",
+            "transverse.node_spacing",
+            &[
+                &format!("\"{spacing}\" is finer than 0.05 m"),
+                "smallest node spacing accepted",
+            ],
+        );
+    }
+}
+
+#[test]
+fn a_segment_length_below_the_floor_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = edited_well(dir.path(), |t| {
+        t.replacen(
+            "[transverse]",
+            "[longitudinal]\nsegment_length = \"1 mm\"\n\n[transverse]",
+            1,
+        )
+    });
+    refused_at_once(
+        &w,
+        dir.path(),
+        "segment_length",
+        "longitudinal.segment_length",
+        &[
+            "\"1 mm\" is shorter than 0.5 m",
+            "smallest segment length accepted",
+        ],
+    );
+}

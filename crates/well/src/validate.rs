@@ -15,12 +15,30 @@
 //! is heavier than the fluid; the node spacing is no longer than any rod (couplings fall on
 //! nodes) and the longitudinal segment no longer than the string; fractions are within their
 //! ranges; a conventional unit's crank turns a full revolution; the survey builds a
-//! trajectory.
+//! trajectory. Physical limits: the plunger is narrower than the tubing's inner diameter and
+//! the stroke no longer than the rod string.
+//!
+//! Bounded work: the two grid spacings have a floor, [`MIN_NODE_SPACING`] and
+//! [`MIN_SEGMENT_LENGTH`], so that a mistyped spacing (`1 mm`, `1e-300 m`) is refused at once
+//! instead of running for minutes or exhausting memory (docs/formats.md, "Limits").
 
 use crate::model::*;
 use crate::trajectory::Trajectory;
 use crate::units::Dimension;
 use crate::InputError;
+
+/// Smallest accepted `transverse.node_spacing`: 0.05 m, a tenth of the seed paper's 0.5 m.
+/// The explicit (RK4) step shrinks with the spacing squared, so 0.05 m already costs some
+/// 1000 times the work of 0.5 m per cycle (ten times the nodes, a hundredth of the step);
+/// below about 2.5 cm the step of the paper well's 22 mm rods falls under the solver's
+/// 1e-5 s floor and the run fails anyway (1 mm took ~17 s to fail, 1e-300 m exhausted memory).
+pub const MIN_NODE_SPACING: f64 = 0.05;
+
+/// Smallest accepted `longitudinal.segment_length`: 0.5 m, a tenth of the default 5 m
+/// ([`crate::defaults::SEGMENT_LENGTH`]). The wave-equation step is bound by the Courant
+/// number, so 0.5 m already costs some 100 times the work of 5 m per cycle (ten times the
+/// segments, a tenth of the step); the grid convergence test needs no finer than 2.5 m.
+pub const MIN_SEGMENT_LENGTH: f64 = 0.5;
 
 impl Well {
     /// Check the whole well (see the [module docs](crate::validate)). The error names the field
@@ -38,9 +56,9 @@ impl Well {
             c.guide(ix, g, &self.tubing, string_length)?;
         }
         c.guides_fit_rods(&self.guides, &self.rods)?;
-        c.pump(&self.pump)?;
+        c.pump(&self.pump, &self.tubing)?;
         c.fluid(&self.fluid, &self.rods)?;
-        c.unit(&self.unit)?;
+        c.unit(&self.unit, string_length)?;
         c.longitudinal(&self.longitudinal, string_length)?;
         c.transverse(&self.transverse, &self.rods)?;
         c.wear(&self.wear)?;
@@ -339,9 +357,21 @@ impl Checker<'_> {
         Ok(())
     }
 
-    pub fn pump(&self, p: &Pump) -> R {
+    /// The pump, and that its plunger fits in the tubing.
+    pub fn pump(&self, p: &Pump, tubing: &Tubing) -> R {
         let pr = Some(Dimension::Pressure);
-        self.positive(&self.len("pump.plunger_diameter", p.plunger_diameter))?;
+        let pd = self.len("pump.plunger_diameter", p.plunger_diameter);
+        self.positive(&pd)?;
+        if pd.si >= tubing.inner_diameter {
+            let tid = self.len("tubing.inner_diameter", tubing.inner_diameter);
+            return Err(self.err(
+                &pd,
+                format!(
+                    "{} does not fit in the tubing: the plunger must be smaller than tubing.inner_diameter ({})",
+                    pd.text, tid.text
+                ),
+            ));
+        }
         self.non_negative(&self.val("pump.intake_pressure", p.intake_pressure, pr))?;
         let fill = self.val("pump.fillage", p.fillage, None);
         self.in_range(&fill, "(0, 1]", fill.si > 0.0 && fill.si <= 1.0)?;
@@ -365,9 +395,25 @@ impl Checker<'_> {
         Ok(())
     }
 
-    /// Stroke and speed, and the unit's own data.
-    pub fn unit(&self, u: &PumpingUnit) -> R {
-        self.positive(&self.len("unit.stroke", u.stroke))?;
+    /// Stroke and speed, the stroke against the rod string (`string_length`, m), and the
+    /// unit's own data.
+    pub fn unit(&self, u: &PumpingUnit, string_length: f64) -> R {
+        let mut stroke = self.len("unit.stroke", u.stroke);
+        if stroke.line.is_none() {
+            // A stroke not written (a conventional unit's geometry, a position file): the
+            // line of `[unit]`.
+            stroke.line = self.src.written("unit").map(|w| w.line);
+        }
+        self.positive(&stroke)?;
+        if stroke.si > string_length {
+            return Err(self.err(
+                &stroke,
+                format!(
+                    "{} is longer than the rod string ({string_length:.2} m): the stroke must not exceed the string it moves",
+                    stroke.text
+                ),
+            ));
+        }
         self.positive(&self.val("unit.speed", u.speed, Some(Dimension::StrokeRate)))?;
         match &u.kind {
             UnitKind::Harmonic => Ok(()),
@@ -446,6 +492,15 @@ impl Checker<'_> {
         }
         let seg = self.len("longitudinal.segment_length", l.segment_length);
         self.positive(&seg)?;
+        if seg.si < MIN_SEGMENT_LENGTH {
+            return Err(self.err(
+                &seg,
+                format!(
+                    "{} is shorter than {MIN_SEGMENT_LENGTH} m, the smallest segment length accepted (a tenth of the default 5 m; finer grids cost over 100 times the work of 5 m per cycle)",
+                    seg.text
+                ),
+            ));
+        }
         if seg.si > string_length {
             return Err(self.err(
                 &seg,
@@ -470,6 +525,15 @@ impl Checker<'_> {
     pub fn transverse(&self, t: &TransverseSettings, rods: &[RodTaper]) -> R {
         let ns = self.len("transverse.node_spacing", t.node_spacing);
         self.positive(&ns)?;
+        if ns.si < MIN_NODE_SPACING {
+            return Err(self.err(
+                &ns,
+                format!(
+                    "{} is finer than {MIN_NODE_SPACING} m, the smallest node spacing accepted (a tenth of the paper's 0.5 m; the explicit step shrinks with the spacing squared, so finer meshes cost over 1000 times the work of 0.5 m per cycle, and below about 2.5 cm the step falls under the solver's 1e-5 s floor)",
+                    ns.text
+                ),
+            ));
+        }
         if let Some(r) = rods.iter().find(|r| ns.si > r.rod_length) {
             return Err(self.err(
                 &ns,

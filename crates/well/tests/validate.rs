@@ -180,3 +180,63 @@ fn a_loaded_well_changed_in_code_is_checked_again() {
         "-0.5 m must be greater than zero",
     );
 }
+
+#[test]
+fn physical_limits_are_checked_in_code() {
+    // A stroke longer than the rod string it moves (j_shaped: 900 m of rods).
+    let mut w = j_shaped();
+    w.unit.stroke = 2000.0;
+    assert_field(
+        &refused(&w),
+        "unit.stroke",
+        "2000 m is longer than the rod string (900.00 m): the stroke must not exceed the string it moves",
+    );
+    // A stroke as long as the string is the limit, accepted.
+    w.unit.stroke = 900.0;
+    w.validate().unwrap();
+    // A plunger not smaller than the tubing's inner diameter (62 mm).
+    let mut w = j_shaped();
+    w.pump.plunger_diameter = 0.062;
+    assert_field(
+        &refused(&w),
+        "pump.plunger_diameter",
+        "0.062 m does not fit in the tubing: the plunger must be smaller than tubing.inner_diameter (0.062 m)",
+    );
+    w.pump.plunger_diameter = 0.0619;
+    w.validate().unwrap();
+}
+
+#[test]
+fn grid_spacings_have_a_floor_in_code() {
+    let mut w = j_shaped();
+    w.transverse.node_spacing = 0.001;
+    let e = refused(&w);
+    assert_eq!(e.field.as_deref(), Some("transverse.node_spacing"), "{e}");
+    assert!(
+        e.to_string().starts_with(
+            "transverse.node_spacing: 0.001 m is finer than 0.05 m, the smallest node spacing accepted"
+        ),
+        "{e}"
+    );
+    assert_eq!(e.line, None, "{e}");
+    w.transverse.node_spacing = rodwear_well::validate::MIN_NODE_SPACING;
+    w.validate().unwrap();
+
+    let mut w = j_shaped();
+    w.longitudinal.segment_length = 0.001;
+    let e = refused(&w);
+    assert_eq!(
+        e.field.as_deref(),
+        Some("longitudinal.segment_length"),
+        "{e}"
+    );
+    assert!(
+        e.to_string().starts_with(
+            "longitudinal.segment_length: 0.001 m is shorter than 0.5 m, the smallest segment length accepted"
+        ),
+        "{e}"
+    );
+    assert_eq!(e.line, None, "{e}");
+    w.longitudinal.segment_length = rodwear_well::validate::MIN_SEGMENT_LENGTH;
+    w.validate().unwrap();
+}

@@ -146,7 +146,7 @@ pub fn parse_well(
     let rods = rods::parse(&cx, &raw.rods, &tubing, &survey)?;
     let string_length: f64 = rods.iter().map(|r| r.length).sum();
     let guides = guides::parse(&cx, &raw.guides, &tubing, &rods)?;
-    let pump = pump::parse(&cx, &raw.pump)?;
+    let pump = pump::parse(&cx, &raw.pump, &tubing)?;
     let fluid = fluid::parse(&cx, raw.fluid.as_ref(), &rods)?;
     let unit = unit::parse(&cx, &raw.unit, &mut read)?;
     let longitudinal = longitudinal::parse(&cx, raw.longitudinal.as_ref(), string_length)?;
@@ -167,10 +167,10 @@ pub fn parse_well(
         transverse,
         wear,
     };
-    // What is left of the checks: the unit as a whole, and that the trajectory builds
-    // (parse_survey has checked everything it needs).
+    // What is left of the checks: the unit as a whole (its stroke against the string), and
+    // that the trajectory builds (parse_survey has checked everything it needs).
     let check = cx.checker();
-    check.unit(&well.unit)?;
+    check.unit(&well.unit, string_length)?;
     check.survey(&well)?;
     Ok(well)
 }

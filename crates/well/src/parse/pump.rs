@@ -5,7 +5,7 @@ use toml::Spanned;
 
 use super::ctx::{Ctx, Q};
 use crate::defaults as d;
-use crate::model::Pump;
+use crate::model::{Pump, Tubing};
 use crate::units::Dimension;
 use crate::InputError;
 
@@ -18,7 +18,11 @@ pub(super) struct RawPump {
     friction: Option<Q>,
 }
 
-pub(super) fn parse(cx: &Ctx<'_>, raw: &Spanned<RawPump>) -> Result<Pump, InputError> {
+pub(super) fn parse(
+    cx: &Ctx<'_>,
+    raw: &Spanned<RawPump>,
+    tubing: &Tubing,
+) -> Result<Pump, InputError> {
     let pl = cx.line(&raw.span());
     let rp = raw.get_ref();
     let plunger = cx.q(
@@ -47,6 +51,6 @@ pub(super) fn parse(cx: &Ctx<'_>, raw: &Spanned<RawPump>) -> Result<Pump, InputE
         fillage: fill.si,
         friction: fric.si,
     };
-    cx.checker().pump(&pump)?;
+    cx.checker().pump(&pump, tubing)?;
     Ok(pump)
 }

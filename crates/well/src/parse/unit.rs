@@ -43,6 +43,7 @@ pub(super) fn parse(
     read: &mut impl FnMut(&str) -> (PathBuf, std::io::Result<String>),
 ) -> Result<PumpingUnit, InputError> {
     let ul = cx.line(&raw.span());
+    cx.record_table("unit", ul);
     let u = raw.get_ref();
     let kind = match &u.kind {
         None => "harmonic".to_string(),
