@@ -54,40 +54,34 @@ fn cycles_above_1000_are_refused_by_simulate_and_report() {
     }
 }
 
-#[test]
-fn time_step_below_the_automatic_floor_is_refused() {
+/// `rodwear simulate s-shaped ARGS --out DIR` is refused (exit 2, every word in the message)
+/// and writes nothing.
+fn simulate_is_refused(args: &[&str], words: &[&str]) {
     let t = tempfile::tempdir().unwrap();
     let out = t.path().join("out");
     let w = well("s-shaped");
-    let r = rodwear(&[
-        "simulate",
-        &w,
-        "--time-step",
-        "1e-9",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_refused(&r, &["--time-step", "smallest step", "0.00001 s"]);
-    assert!(!out.exists());
+    let mut all = vec!["simulate", &w];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    let r = rodwear(&all);
+    assert_refused(&r, words);
+    assert!(!out.exists(), "{args:?} wrote {}", out.display());
+}
+
+#[test]
+fn time_step_below_the_automatic_floor_is_refused() {
+    simulate_is_refused(
+        &["--time-step", "1e-9"],
+        &["--time-step", "smallest step", "0.00001 s"],
+    );
 }
 
 #[test]
 fn cycles_with_until_periodic_is_refused() {
-    let t = tempfile::tempdir().unwrap();
-    let out = t.path().join("out");
-    let w = well("s-shaped");
-    let r = rodwear(&[
-        "simulate",
-        &w,
-        "--cycles",
-        "3",
-        "--until-periodic",
-        "0.01",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_refused(&r, &["--cycles", "--until-periodic", "cannot be used with"]);
-    assert!(!out.exists());
+    simulate_is_refused(
+        &["--cycles", "3", "--until-periodic", "0.01"],
+        &["--cycles", "--until-periodic", "cannot be used with"],
+    );
 }
 
 #[test]
