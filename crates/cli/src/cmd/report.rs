@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use rodwear_output::progress::{eprint_lossy, Progress};
+use rodwear_output::progress::Progress;
 use rodwear_report::{PipelineOptions, ReportError, Stage};
 use rodwear_well::units::{parse_quantity, Dimension};
 use rodwear_well::TransverseModel;
@@ -155,10 +155,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         line.done();
         let input = input.map_err(map_error)?;
         let files = rodwear_report::build(&input).map_err(|e| CliError::Failed(e.to_string()))?;
-        eprint_lossy(&format!(
-            "{label}: report made in {:.1} s\n",
+        errln!(
+            "{label}: report made in {:.1} s",
             t0.elapsed().as_secs_f64()
-        ));
+        );
         reports.push((well.name.clone(), files));
     }
     // Stage everything, then move it into place.
@@ -191,10 +191,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             dir.join("report.html").display()
         );
     }
-    eprint_lossy(&format!(
-        "rodwear report: {} well(s) in {:.1} s\n",
+    errln!(
+        "rodwear report: {} well(s) in {:.1} s",
         reports.len(),
         started.elapsed().as_secs_f64()
-    ));
+    );
     Ok(())
 }
