@@ -347,10 +347,10 @@ def test_input_equal_to_the_internal_unit_gives_the_internal_units_loads(fmu, in
     step with the slope from the previous sample (first-order hold), so the polished rod ends
     each step off by u(t+h) - 2u(t) + u(t-h) = h^2 u'', at most h^2 (S/2) w^2 = 1.2e-4 m here.
     Within a step it moves at constant speed, off the harmonic's by up to h |u''|
-    = 0.012 m/s; the rod string answers a change dv of the polished-rod speed with a load
-    change Z dv, Z = E A / a = A sqrt(E rho) its impedance, and the wave reflected from the
-    bottom can double that: the loads must agree to 2 Z h max|u''| (360 N here, 0.7 % of the
-    polished-rod load's range).
+    = 0.012 m/s, plus the internal grid's overshoot (below); the rod string answers a change
+    dv of the polished-rod speed with a load change Z dv, Z = E A / a = A sqrt(E rho) its
+    impedance, and the wave reflected from the bottom can double that: the loads must agree
+    to 2 Z (h + h_grid) max|u''| (550 N here, 0.9 % of the polished-rod load's range).
     """
     t = np.arange(0.0, 10.0 + 1e-9, 0.01)
     r = simulate_fmu(
@@ -365,10 +365,17 @@ def test_input_equal_to_the_internal_unit_gives_the_internal_units_loads(fmu, in
     # the polished rod follows the input to the first-order hold's h^2 |u''|
     bound = hold_error_bound(0.01, 6.0, 10.0)
     assert np.abs(r["polished_rod_displacement"] - harmonic(r["time"])).max() <= bound
-    assert np.abs(r["polished_rod_displacement"] - ref["polished_rod_displacement"]).max() <= bound
+    # the internal unit's outputs are linear between the FMU's internal grid points (steps
+    # below 5 ms on this well): off the harmonic by at most h^2/8 max|u''|
+    grid = (5e-3) ** 2 / 8.0 * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
+    assert np.abs(ref["polished_rod_displacement"] - harmonic(ref["time"])).max() <= grid
+    assert np.abs(r["polished_rod_displacement"] - ref["polished_rod_displacement"]).max() <= bound + grid
     area = np.pi * 0.022**2 / 4.0  # paper-example rods: 22 mm, 210 GPa, 7800 kg/m3
     impedance = area * np.sqrt(210e9 * 7800.0)
-    load_bound = 2.0 * impedance * 0.01 * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
+    # the FMU's internal grid does not stop at the communication points: up to one grid step
+    # (< 5 ms here) runs on the extrapolated input, and the rod then rejoins the master's path
+    # within a grid step, so the speed is off by up to (h + h_grid) max|u''|
+    load_bound = 2.0 * impedance * (0.01 + 5e-3) * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
     for name in ["polished_rod_load", "pump_load"]:
         err = np.abs(r[name] - ref[name]).max()
         assert err <= load_bound, (name, err, load_bound)

@@ -175,6 +175,10 @@ pub struct AxialSolver {
     u_prev: Vec<f64>,
     v_half: Vec<f64>,
     v_half_prev: Vec<f64>,
+    /// Length of the last step and of the one before, s (0 before the first): a step of
+    /// another length than the last one is centred on the mean of the two (see [`Self::step`]).
+    h_last: f64,
+    h_before: f64,
     a0_last: f64,
     pump: PumpState,
     time: f64,
@@ -228,6 +232,8 @@ impl AxialSolver {
             u_prev: vec![u0; n],
             v_half: vec![0.0; n],
             v_half_prev: vec![0.0; n],
+            h_last: 0.0,
+            h_before: 0.0,
             a0_last: 0.0,
             pump,
             time: 0.0,
@@ -264,6 +270,8 @@ impl AxialSolver {
         self.u_prev.clone_from(&self.u);
         self.v_half.iter_mut().for_each(|v| *v = 0.0);
         self.v_half_prev.iter_mut().for_each(|v| *v = 0.0);
+        self.h_last = 0.0;
+        self.h_before = 0.0;
         self.a0_last = 0.0;
     }
 
@@ -274,6 +282,8 @@ impl AxialSolver {
         self.u_prev.copy_from_slice(u);
         self.v_half.copy_from_slice(v_half);
         self.v_half_prev.copy_from_slice(v_half);
+        self.h_last = 0.0;
+        self.h_before = 0.0;
         self.time = t;
     }
 
@@ -389,8 +399,21 @@ impl AxialSolver {
     }
 
     /// Advance one step `h` with the top node moving to `u0_next` at the end of the step.
+    ///
+    /// Steps may vary in length (the FMU's grid shrinks when the tension grows): the velocity
+    /// v^{n+1/2} lives on [t_n, t_n + h] and v^{n-1/2} on the previous step of length h', so
+    /// the momentum update spans their mid-points, `M (v^{n+1/2} - v^{n-1/2}) / h_bar = F^n`
+    /// with `h_bar = (h' + h) / 2`, while `u^{n+1} = u^n + h v^{n+1/2}`: second order on a
+    /// smoothly varying grid, and the uniform-step scheme bit for bit when h = h'.
     pub fn step(&mut self, h: f64, u0_next: f64) -> Result<(), LongitudinalError> {
         self.evaluate();
+        // Centred span of the momentum update (h itself for the first step from rest and
+        // for uniform steps: 0.5 (h + h) is h exactly).
+        let hc = if self.h_last > 0.0 {
+            0.5 * (self.h_last + h)
+        } else {
+            h
+        };
         let n = self.grid.len();
         let last = n - 1;
         let pr = self.params;
@@ -405,7 +428,7 @@ impl AxialSolver {
         let v0m = self.v_half[0];
         let v0p = (u0_next - self.u[0]) / h;
         let w0 = 0.5 * (v0p + v0m);
-        let a0 = (v0p - v0m) / h;
+        let a0 = (v0p - v0m) / hc;
         let fr0 = mu * self.forces.normal[0] * friction_sign(w0, eps);
         // The clamp pulls on the true force: the solver's pressure on the top face (p_wh
         // above the wellhead) is a device of the effective-force form, not a load the
@@ -430,9 +453,9 @@ impl AxialSolver {
                 fi += chamber;
                 coef += pr.pump.friction;
             }
-            let denom = 2.0 * m / h + c * m;
+            let denom = 2.0 * m / hc + c * m;
             let vm = self.v_half_prev[i];
-            let w_star = (fi + 2.0 * m * vm / h) / denom;
+            let w_star = (fi + 2.0 * m * vm / hc) / denom;
             let w = solve_friction(w_star, coef / denom, eps);
             let vp = 2.0 * w - vm;
             self.v_half[i] = vp;
@@ -454,6 +477,8 @@ impl AxialSolver {
         self.pump
             .advance(&pr.pump, self.u[last] - self.u_prev[last]);
         self.time += h;
+        self.h_before = self.h_last;
+        self.h_last = h;
 
         // Divergence: non-finite values or a strain beyond any steel's (10 %).
         for j in 0..n - 1 {
@@ -559,8 +584,18 @@ impl AxialSolver {
     }
 
     /// Velocities at the current time, m/s (second-order extrapolation of the staggered
-    /// velocities: 3/2 v^{n-1/2} - 1/2 v^{n-3/2}).
+    /// velocities: 3/2 v^{n-1/2} - 1/2 v^{n-3/2} for uniform steps; for steps h' then h,
+    /// `v^{n-1/2} + (v^{n-1/2} - v^{n-3/2}) h / (h + h')`).
     pub fn velocity(&self) -> Vec<f64> {
+        if self.h_before > 0.0 && self.h_last != self.h_before {
+            let r = self.h_last / (self.h_last + self.h_before);
+            return self
+                .v_half
+                .iter()
+                .zip(&self.v_half_prev)
+                .map(|(a, b)| a + (a - b) * r)
+                .collect();
+        }
         self.v_half
             .iter()
             .zip(&self.v_half_prev)
@@ -843,6 +878,30 @@ impl LongitudinalModel {
             let target = self.motion.position(t0 + h * k as f64);
             self.solver.step(h, target)?;
         }
+        Ok(())
+    }
+
+    /// Advance exactly one internal step of length `h` (<= [`Self::max_time_step`]) with the
+    /// polished rod moving to `polished_rod_position` (m, positive down from the top of the
+    /// stroke) at its end; `top_acceleration` (m/s2) is the polished rod's acceleration the
+    /// polished-rod load's inertia term uses (a driver that knows the motion only at its own
+    /// communication points gives its estimate there, not the spike of a piecewise-linear path).
+    pub fn step_boundary(
+        &mut self,
+        h: f64,
+        polished_rod_position: f64,
+        top_acceleration: f64,
+    ) -> Result<(), LongitudinalError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(LongitudinalError::InvalidStep(format!("time step {h} s")));
+        }
+        if !polished_rod_position.is_finite() {
+            return Err(LongitudinalError::InvalidStep(format!(
+                "polished-rod position {polished_rod_position} m"
+            )));
+        }
+        self.solver.step(h, polished_rod_position)?;
+        self.solver.set_top_acceleration(top_acceleration);
         Ok(())
     }
 

@@ -14,6 +14,15 @@ pub enum SimError {
         value: String,
         expected: &'static str,
     },
+    /// A communication step that would take more internal steps than one call may run.
+    #[error("a step of {step_s} s needs about {steps:.3e} internal steps of {internal_s:.3e} s; one step may take at most {max} ({max_step_s:.3} s): split it")]
+    StepTooLong {
+        step_s: f64,
+        steps: f64,
+        internal_s: f64,
+        max: usize,
+        max_step_s: f64,
+    },
     /// Bad input found while building the run (e.g. the survey cannot make a trajectory).
     #[error("{0}")]
     Input(#[from] InputError),

@@ -94,7 +94,7 @@ pub use result::{
 pub use rodwear_wear::{CriticalDepth, WearResult};
 pub use run::{run, run_with, simulate, AxialCycle};
 pub use setup::{geometry_table, PeriodicCriterion, Progress, SimOptions};
-pub use simulation::{Drive, Outputs, Simulation};
+pub use simulation::{Drive, Outputs, Simulation, MAX_INTERNAL_STEPS_PER_STEP};
 
 pub use rodwear_transverse::stats::{
     CycleTable, MonitorSeries, MonitorTable, NodeStats, Snapshot, SnapshotTable,

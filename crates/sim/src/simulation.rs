@@ -43,6 +43,28 @@ pub struct Outputs {
 
 /// The coupled simulation for stepping (FMU): the live longitudinal model and the
 /// transverse model advance together.
+///
+/// # Internal time grid
+///
+/// The models advance on their own grid of internal steps, whatever the caller's
+/// (communication) steps: [`Self::step`] takes grid steps until the grid reaches or passes the
+/// requested time and reports the outputs there by linear interpolation between the last two
+/// grid points. Cutting time differently therefore changes nothing in the state: with the
+/// well's own unit, any sequence of steps sees the same grid states, and the outputs at a time
+/// t are the same function of t. (A step that ended between grid points and re-entered a model
+/// stepped to that point would make the model's steps depend on how the master cuts time:
+/// steps alternating between 10 and 11 ms gave polished-rod loads of -105 to 344 kN instead
+/// of 12 to 72 kN.)
+///
+/// The grid step is the smaller of the transverse RK4 limit for a design tension (1.25 times
+/// the largest axial force seen) and the user's `time_step`, split into equal longitudinal
+/// sub-steps within the longitudinal stability limit; when the axial force grows above the design tension the grid step shrinks from
+/// that grid point on (a decision taken on the grid state alone, so still independent of the
+/// caller's steps).
+///
+/// Driven by an outside polished-rod position ([`Drive::PolishedRod`]), the rod goes in a
+/// straight line from where it stands to the given position at the end of the step; grid
+/// steps past the end of the step extrapolate that line until the next step sets a new one.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     well: Well,
@@ -56,10 +78,57 @@ pub struct Simulation {
     snapshot: AxialSnapshot,
     wear: Option<WearRecorder>,
     initial_wear: Option<WearRecorder>,
-    /// Largest tension seen, N (for the transverse stability limit).
+    /// Largest axial force seen, N.
     max_tension: f64,
-    time: f64,
+    /// The grid and the caller's clock.
+    grid: Grid,
+    initial_grid: Grid,
 }
+
+/// Most internal steps one [`Simulation::step`] may take (about a minute of computing on a
+/// paper-size well); a longer step is refused at once, before any work.
+pub const MAX_INTERNAL_STEPS_PER_STEP: usize = 200_000;
+
+/// The internal time grid of a [`Simulation`] and where the caller's clock stands on it.
+#[derive(Debug, Clone)]
+struct Grid {
+    /// The caller's time, s (the end of the last [`Simulation::step`]).
+    time: f64,
+    /// Time of the models' state, s (>= `time`, less than one grid step beyond it).
+    state_time: f64,
+    /// Current grid step, s.
+    h: f64,
+    /// Axial force the grid step is stable for, N.
+    design_tension: f64,
+    /// Outputs at the grid point before `state_time` and that step's length (None at t = 0).
+    before: Option<(Outputs, f64)>,
+    /// Polished-rod path of an outside drive: (t0, position at t0, speed), m and m/s.
+    line: (f64, f64, f64),
+    /// The outside drive's last target position (m) and its last segment's speed and length
+    /// (m/s, s; None before the first step).
+    last_drive: (f64, Option<(f64, f64)>),
+    /// Polished-rod acceleration estimate of the outside drive, m/s2.
+    top_acceleration: f64,
+}
+
+impl Grid {
+    /// t = 0, the polished rod at `position` (m), no grid step yet.
+    fn at_rest(position: f64) -> Grid {
+        Grid {
+            time: 0.0,
+            state_time: 0.0,
+            h: 0.0,
+            design_tension: 0.0,
+            before: None,
+            line: (0.0, position, 0.0),
+            last_drive: (position, None),
+            top_acceleration: 0.0,
+        }
+    }
+}
+
+/// Margin of the design tension over the largest axial force seen.
+const TENSION_MARGIN: f64 = 1.25;
 
 impl Simulation {
     /// Build trajectory, longitudinal model, transverse model and wear accumulator, at rest
@@ -87,7 +156,8 @@ impl Simulation {
             solver.set_static_force(static_effective_force(well, &trajectory, &x)?)?;
         }
         let max_tension = axial.force.iter().copied().fold(0.0, f64::max);
-        Ok(Simulation {
+        let position = snapshot.polished_rod_position;
+        let mut sim = Simulation {
             well: well.clone(),
             trajectory,
             opts: opts.clone(),
@@ -100,15 +170,41 @@ impl Simulation {
             initial_wear: wear.clone(),
             wear,
             max_tension,
-            time: 0.0,
-        })
+            grid: Grid::at_rest(position),
+            initial_grid: Grid::at_rest(position),
+        };
+        sim.redesign_grid(TENSION_MARGIN * max_tension)?;
+        sim.initial_grid = sim.grid.clone();
+        Ok(sim)
     }
 
-    /// Advance the coupled models by `dt` seconds. The longitudinal model moves first over
-    /// each transverse sub-step (it sub-steps itself), then the transverse model follows with
-    /// the axial force varying linearly over the sub-step; the wear accumulator sees every
-    /// transverse step. With [`Drive::PolishedRod`] the polished rod moves linearly to the
-    /// given position over `dt`.
+    /// Set the grid step for axial forces up to `tension`: the smaller of the transverse RK4
+    /// limit and the user's step (the longitudinal model takes a fixed number of equal
+    /// sub-steps within each grid step, see [`Self::grid_step`]).
+    fn redesign_grid(&mut self, tension: f64) -> Result<(), SimError> {
+        let h = self
+            .opts
+            .time_step
+            .or(self.well.transverse.time_step)
+            .unwrap_or(f64::INFINITY)
+            .min(self.solver.checked_time_step(tension)?);
+        self.grid.h = h;
+        self.grid.design_tension = tension;
+        Ok(())
+    }
+
+    /// The current internal (grid) step, s.
+    pub fn internal_time_step(&self) -> f64 {
+        self.grid.h
+    }
+
+    /// Advance the caller's clock by `dt` seconds (any length, from far below to far above
+    /// the internal step; see the type's doc for the grid). On each grid step the longitudinal
+    /// model moves first, then the transverse model follows with the axial force varying
+    /// linearly over the step; the wear accumulator sees every grid step. With
+    /// [`Drive::PolishedRod`] the polished rod moves on the straight line from its position now
+    /// to the given one at `time + dt`. A step needing more than
+    /// [`MAX_INTERNAL_STEPS_PER_STEP`] grid steps is refused before any work.
     pub fn step(&mut self, dt: f64, drive: Drive) -> Result<(), SimError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(SimError::BadOption {
@@ -117,38 +213,93 @@ impl Simulation {
                 expected: "a positive, finite communication step",
             });
         }
-        // Margin on the largest tension seen so far: the force grows within a step.
-        let limit = self
-            .opts
-            .time_step
-            .or(self.well.transverse.time_step)
-            .unwrap_or(f64::INFINITY)
-            .min(self.solver.checked_time_step(1.25 * self.max_tension)?);
-        let n = (dt / limit - 1e-9).ceil().max(1.0) as usize;
-        let h = dt / n as f64;
-        let start = self.snapshot.polished_rod_position;
-        let t0 = self.time;
-        for k in 1..=n {
-            match drive {
-                Drive::Internal => self.longitudinal.step_internal(h)?,
-                Drive::PolishedRod { position_m } => {
-                    let target = start + (position_m - start) * k as f64 / n as f64;
-                    self.longitudinal.step(h, target)?
+        let end = self.grid.time + dt;
+        let steps = (end - self.grid.state_time) / self.grid.h;
+        if steps > MAX_INTERNAL_STEPS_PER_STEP as f64 {
+            return Err(SimError::StepTooLong {
+                step_s: dt,
+                steps,
+                internal_s: self.grid.h,
+                max: MAX_INTERNAL_STEPS_PER_STEP,
+                max_step_s: MAX_INTERNAL_STEPS_PER_STEP as f64 * self.grid.h,
+            });
+        }
+        if let Drive::PolishedRod { position_m } = drive {
+            self.set_drive_line(end, position_m);
+        }
+        // Grid points within a billionth of a step of `end` count as reaching it.
+        while self.grid.state_time < end - 1e-9 * self.grid.h {
+            if self.grid.state_time + self.grid.h >= end - 1e-9 * self.grid.h {
+                self.grid.before = Some((self.grid_outputs(), self.grid.h));
+            }
+            self.grid_step(drive)?;
+        }
+        self.grid.time = end;
+        Ok(())
+    }
+
+    /// The outside drive's path for the step ending at `end` at `position_m`.
+    ///
+    /// The master's path is the straight segment from its last target to this one; the models
+    /// may already stand up to one grid step past the segment's start, on the extrapolation
+    /// of the previous segment. The rod rejoins the master's segment (extended) at the later
+    /// of `end` and one grid step from the state time, in a straight line: its speed changes
+    /// by at most about twice the change of the master's segment speed, never by an
+    /// amplified spike however short the step, and it is on the master's path from then on.
+    /// The acceleration estimate for the polished-rod load is the change of segment speed
+    /// over the mean of the two segments' lengths.
+    fn set_drive_line(&mut self, end: f64, position_m: f64) {
+        let g = &mut self.grid;
+        let (t0, p0, v0) = g.line;
+        let start = g.time;
+        let dt = end - start;
+        let (previous_target, previous) = g.last_drive;
+        let segment_speed = (position_m - previous_target) / dt;
+        g.top_acceleration = match previous {
+            Some((v_prev, dt_prev)) => (segment_speed - v_prev) / (0.5 * (dt + dt_prev)),
+            None => 0.0,
+        };
+        g.last_drive = (position_m, Some((segment_speed, dt)));
+        let ts = g.state_time;
+        let p_ts = p0 + v0 * (ts - t0);
+        let rejoin = end.max(ts + g.h);
+        let p_rejoin = previous_target + segment_speed * (rejoin - start);
+        g.line = (ts, p_ts, (p_rejoin - p_ts) / (rejoin - ts));
+    }
+
+    /// One grid step of the coupled models: the longitudinal model in equal sub-steps within
+    /// its own limit, then one transverse step.
+    fn grid_step(&mut self, drive: Drive) -> Result<(), SimError> {
+        let h = self.grid.h;
+        let t = self.grid.state_time + h;
+        match drive {
+            Drive::Internal => self.longitudinal.step_internal(h)?,
+            Drive::PolishedRod { .. } => {
+                let (t0, p0, v) = self.grid.line;
+                let n = (h / self.longitudinal.max_time_step() - 1e-9).ceil().max(1.0) as usize;
+                let sub = h / n as f64;
+                for k in 1..=n {
+                    let tk = self.grid.state_time + sub * k as f64;
+                    self.longitudinal.step_boundary(
+                        sub,
+                        p0 + v * (tk - t0),
+                        self.grid.top_acceleration,
+                    )?;
                 }
             }
-            self.snapshot = self.longitudinal.snapshot();
-            let t = t0 + h * k as f64;
-            self.axial
-                .fill_from_snapshot(&self.snapshot, self.solver.mesh());
-            self.axial.time = t;
-            let peak = self.axial.force.iter().copied().fold(0.0, f64::max);
-            if peak > self.max_tension {
-                self.max_tension = peak;
-            }
-            self.solver.step(&self.axial)?;
-            self.wear.observe(&self.solver.frame());
         }
-        self.time = t0 + dt;
+        self.snapshot = self.longitudinal.snapshot();
+        self.axial
+            .fill_from_snapshot(&self.snapshot, self.solver.mesh());
+        self.axial.time = t;
+        let peak = self.axial.force.iter().copied().fold(0.0, f64::max);
+        self.max_tension = self.max_tension.max(peak);
+        self.solver.step(&self.axial)?;
+        self.wear.observe(&self.solver.frame());
+        self.grid.state_time = t;
+        if self.max_tension > self.grid.design_tension {
+            self.redesign_grid(TENSION_MARGIN * self.max_tension)?;
+        }
         Ok(())
     }
 
@@ -168,14 +319,60 @@ impl Simulation {
             .as_ref()
             .map(WearRecorder::accumulator)
             .filter(|w| w.observed_time() > 0.0)
-            .map(|w| w.deepest_groove_after(1.0, self.time).0)
+            .map(|w| w.deepest_groove_after(1.0, self.grid.state_time).0)
             .unwrap_or(0.0)
     }
 
     /// The current outputs except the wear projection (`max_tubing_wear_depth_m` is 0): cheap
     /// enough for every communication step of the FMU, which reads the wear depth with
-    /// [`Self::tubing_wear_depth`] only when a master asks for it.
+    /// [`Self::tubing_wear_depth`] only when a master asks for it. Between grid points the
+    /// values are interpolated linearly in time between the two grid states (the MD of the
+    /// largest contact force and the couplings in contact are those of the nearer one).
     pub fn outputs_without_wear(&self) -> Outputs {
+        let now = self.grid_outputs();
+        let Some((before, h)) = &self.grid.before else {
+            return Outputs {
+                time_s: self.grid.time,
+                ..now
+            };
+        };
+        // Weight of the later grid point.
+        let theta = (1.0 - (self.grid.state_time - self.grid.time) / h).clamp(0.0, 1.0);
+        if theta == 1.0 {
+            return Outputs {
+                time_s: self.grid.time,
+                ..now
+            };
+        }
+        let lerp = |a: f64, b: f64| a + (b - a) * theta;
+        let nearer = if theta >= 0.5 { &now } else { before };
+        Outputs {
+            time_s: self.grid.time,
+            polished_rod_position_m: lerp(
+                before.polished_rod_position_m,
+                now.polished_rod_position_m,
+            ),
+            polished_rod_load_n: lerp(before.polished_rod_load_n, now.polished_rod_load_n),
+            pump_load_n: lerp(before.pump_load_n, now.pump_load_n),
+            max_contact_force_n_per_m: lerp(
+                before.max_contact_force_n_per_m,
+                now.max_contact_force_n_per_m,
+            ),
+            max_contact_md_m: nearer.max_contact_md_m,
+            couplings_in_contact: nearer.couplings_in_contact,
+            max_tubing_wear_depth_m: 0.0,
+            bin_bottom_md_m: now.bin_bottom_md_m.clone(),
+            contact_force_bins_n_per_m: before
+                .contact_force_bins_n_per_m
+                .iter()
+                .zip(&now.contact_force_bins_n_per_m)
+                .map(|(&a, &b)| lerp(a, b))
+                .collect(),
+        }
+    }
+
+    /// The outputs at the grid point the models stand on.
+    fn grid_outputs(&self) -> Outputs {
         let f = self.solver.frame();
         let nodes = self.solver.mesh().nodes();
         let mut max = (0.0, 0.0);
@@ -199,7 +396,7 @@ impl Simulation {
             }
         }
         Outputs {
-            time_s: self.time,
+            time_s: self.grid.state_time,
             polished_rod_position_m: self.snapshot.polished_rod_position,
             polished_rod_load_n: self.snapshot.polished_rod_load,
             pump_load_n: self.snapshot.pump_load,
@@ -220,13 +417,18 @@ impl Simulation {
         self.solver.reset(&self.initial_axial);
         self.wear.clone_from(&self.initial_wear);
         self.max_tension = self.axial.force.iter().copied().fold(0.0, f64::max);
-        self.time = 0.0;
+        self.grid = self.initial_grid.clone();
         Ok(())
     }
 
-    /// Simulated time, s.
+    /// Simulated time, s (the caller's: the end of the last step).
     pub fn time(&self) -> f64 {
-        self.time
+        self.grid.time
+    }
+
+    /// Time of the models' state, s: the first grid point at or after [`Self::time`].
+    pub fn state_time(&self) -> f64 {
+        self.grid.state_time
     }
 
     /// The transverse state after the last step (per-node force, distance, contact).
@@ -248,6 +450,6 @@ impl Simulation {
     pub fn wear(&self) -> Option<rodwear_wear::WearResult> {
         self.wear
             .as_ref()
-            .map(|w| w.accumulator().finish(self.time))
+            .map(|w| w.accumulator().finish(self.grid.state_time))
     }
 }
