@@ -10,7 +10,16 @@
 //! - turns an error into `fmi2Error`, one message to the logger, and the instance's `error`
 //!   state, from which `fmi2Reset`, `fmi2SetFMUstate` and `fmi2FreeInstance` lead out.
 //!
-//! All state lives in the instance (no globals), so instances in one process are independent.
+//! All state lives in the instance, so instances in one process are independent. The one
+//! global is the counter that numbers FMU states (below).
+//!
+//! # FMU states
+//! An `fmi2FMUstate` is an opaque handle, not an address: a number from a process-wide counter
+//! that never repeats, under which the instance keeps its saved copy of the slave. Every call
+//! that takes a state looks the handle up among the instance's own live states and never
+//! dereferences it, so a freed state, another instance's or a made-up pointer is an
+//! `fmi2Error` naming the function. The states an instance still holds are freed with it by
+//! `fmi2FreeInstance`; `fmi2Reset` leaves them.
 //!
 //! # Safety
 //! The functions are called from C. Pointers must satisfy the FMI 2.0 standard: a component
@@ -18,9 +27,11 @@
 //! strings.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
+use std::collections::HashMap;
 use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::description::{guid, LOG_CATEGORIES};
 use crate::ffi::*;
@@ -28,7 +39,9 @@ use crate::slave::{path_from_file_uri, FmuError, Slave, State, StateMask, Value}
 use crate::variables::VarType;
 
 const MAGIC: u64 = 0x7264_7765_6172_666d;
-const STATE_MAGIC: u64 = 0x7264_7765_6172_7374;
+
+/// The next `fmi2FMUstate` handle (0 is never one: it reads as a null pointer).
+static NEXT_STATE: AtomicUsize = AtomicUsize::new(1);
 
 const fn mask(states: &[State]) -> StateMask {
     let mut m = 0;
@@ -74,12 +87,8 @@ pub struct Instance {
     logging_on: bool,
     categories: [bool; LOG_CATEGORIES.len()],
     slave: Slave,
-}
-
-/// What `fmi2FMUstate` points to.
-struct Snapshot {
-    magic: u64,
-    slave: Slave,
+    /// Saved slaves by `fmi2FMUstate` handle: the states handed out and not yet freed.
+    states: HashMap<usize, Slave>,
 }
 
 fn log_with(
@@ -120,6 +129,22 @@ impl Instance {
     fn log(&self, status: Fmi2Status, category: &str, message: &str) {
         if category == "logStatusError" || (self.logging_on && self.category_on(category)) {
             log_with(&self.callbacks, &self.name, status, category, message);
+        }
+    }
+
+    /// The handle of a live state of this instance (never dereferenced).
+    fn live_state(&self, state: Fmi2FmuState, function: &'static str) -> Result<usize, FmuError> {
+        if state.is_null() {
+            return Err(FmuError::NullPointer {
+                function,
+                argument: "FMUstate",
+            });
+        }
+        let handle = state.addr();
+        if self.states.contains_key(&handle) {
+            Ok(handle)
+        } else {
+            Err(FmuError::UnknownFmuState { function })
         }
     }
 
@@ -333,6 +358,12 @@ unsafe fn instantiate(
     let given = unsafe { CStr::from_ptr(fmu_guid) }
         .to_string_lossy()
         .into_owned();
+    if given.trim().is_empty() {
+        return fail(
+            &name,
+            format!("fmi2Instantiate: fmuGUID is empty; it must be this binary's GUID {expected}, the guid attribute of its modelDescription.xml"),
+        );
+    }
     if given != expected {
         return fail(
             &name,
@@ -356,6 +387,7 @@ unsafe fn instantiate(
         logging_on: on,
         categories: [on; LOG_CATEGORIES.len()],
         slave: Slave::new(resource_dir.clone()),
+        states: HashMap::new(),
     });
     inst.log(
         Fmi2Status::Ok,
@@ -708,17 +740,16 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
                     argument: "FMUstate",
                 });
             }
-            let existing = *state as *mut Snapshot;
-            if !existing.is_null() && (*existing).magic == STATE_MAGIC {
-                // overwrite a state this instance handed out before
-                (*existing).slave = inst.slave.clone();
+            // SAFETY: state points to an fmi2FMUstate of the caller (FMI contract).
+            let existing = *state;
+            let handle = if existing.is_null() {
+                NEXT_STATE.fetch_add(1, Ordering::Relaxed)
             } else {
-                let snapshot = Box::new(Snapshot {
-                    magic: STATE_MAGIC,
-                    slave: inst.slave.clone(),
-                });
-                *state = Box::into_raw(snapshot) as Fmi2FmuState;
-            }
+                // overwrite a state this instance handed out before
+                inst.live_state(existing, F)?
+            };
+            inst.states.insert(handle, inst.slave.clone());
+            *state = ptr::without_provenance_mut(handle);
             OK
         })
     }
@@ -729,19 +760,16 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
     const F: &str = "fmi2SetFMUstate";
     unsafe {
         entry(c, F, ANY, |inst| {
-            let snapshot = state as *const Snapshot;
-            if snapshot.is_null() || (*snapshot).magic != STATE_MAGIC {
-                return Err(FmuError::NullPointer {
-                    function: F,
-                    argument: "FMUstate (null or not from fmi2GetFMUstate)",
-                });
+            let handle = inst.live_state(state, F)?;
+            if let Some(saved) = inst.states.get(&handle) {
+                inst.slave = saved.clone();
             }
-            inst.slave = (*snapshot).slave.clone();
             OK
         })
     }
 }
 
+/// A null `FMUstate` or `*FMUstate` is nothing to free (fmi2OK).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: Fmi2Component,
@@ -749,19 +777,13 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 ) -> Fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     unsafe {
-        entry(c, F, ANY, |_| {
+        entry(c, F, ANY, |inst| {
+            // SAFETY: a non-null state points to an fmi2FMUstate of the caller (FMI contract).
             if state.is_null() || (*state).is_null() {
                 return OK;
             }
-            let snapshot = *state as *mut Snapshot;
-            if (*snapshot).magic != STATE_MAGIC {
-                return Err(FmuError::NullPointer {
-                    function: F,
-                    argument: "FMUstate (not from fmi2GetFMUstate)",
-                });
-            }
-            (*snapshot).magic = 0;
-            drop(Box::from_raw(snapshot));
+            let handle = inst.live_state(*state, F)?;
+            inst.states.remove(&handle);
             *state = ptr::null_mut();
             OK
         })
@@ -771,12 +793,13 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: Fmi2Component,
-    _state: Fmi2FmuState,
+    state: Fmi2FmuState,
     _size: *mut usize,
 ) -> Fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     unsafe {
-        entry(c, F, ANY, |_| {
+        entry(c, F, ANY, |inst| {
+            inst.live_state(state, F)?;
             Err(FmuError::Unsupported {
                 function: F,
                 what: "serializing the FMU state",
@@ -788,13 +811,14 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: Fmi2Component,
-    _state: Fmi2FmuState,
+    state: Fmi2FmuState,
     _bytes: *mut Fmi2Byte,
     _size: usize,
 ) -> Fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
     unsafe {
-        entry(c, F, ANY, |_| {
+        entry(c, F, ANY, |inst| {
+            inst.live_state(state, F)?;
             Err(FmuError::Unsupported {
                 function: F,
                 what: "serializing the FMU state",

@@ -120,8 +120,10 @@ fn write_description(guid: &str) -> String {
         if let Some(unit) = s.unit {
             let _ = write!(type_attrs, r#" unit="{}""#, escape_xml(unit));
         }
-        if let Some(start) = s.start {
-            let _ = write!(type_attrs, r#" start="{}""#, escape_xml(start));
+        for (attr, value) in [("min", s.min), ("max", s.max), ("start", s.start)] {
+            if let Some(value) = value {
+                let _ = write!(type_attrs, r#" {attr}="{}""#, escape_xml(value));
+            }
         }
         let _ = writeln!(
             x,
@@ -190,6 +192,32 @@ mod tests {
             let needle = format!(r#"name="{}" valueReference="{}""#, v.name, v.vr);
             assert_eq!(xml.matches(&needle).count(), 1, "{needle}");
         }
+    }
+
+    #[test]
+    fn the_guid_is_never_empty_and_looks_like_a_uuid() {
+        let g = guid();
+        assert!(g.starts_with('{') && g.ends_with('}'), "{g}");
+        let groups: Vec<usize> = g[1..g.len() - 1].split('-').map(str::len).collect();
+        assert_eq!(groups, [8, 4, 4, 4, 12], "{g}");
+        assert!(g[1..g.len() - 1]
+            .chars()
+            .all(|c| c == '-' || c.is_ascii_hexdigit()));
+    }
+
+    #[test]
+    fn model_and_node_spacing_start_at_zero_within_their_min_and_max() {
+        let xml = model_description_xml();
+        assert!(
+            xml.contains(r#"<Integer min="0" max="3" start="0"/>"#),
+            "model"
+        );
+        assert!(
+            xml.contains(r#"<Real unit="m" min="0" start="0"/>"#),
+            "node_spacing"
+        );
+        assert!(xml.contains("0 (the start value): [transverse] model of well.toml"));
+        assert!(xml.contains("0 (the start value): [transverse] node_spacing of well.toml"));
     }
 
     #[test]

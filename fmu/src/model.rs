@@ -11,10 +11,10 @@ pub struct ModelConfig {
     /// Well folder or well.toml, resolved (the default well already replaced by its path in
     /// the resources folder).
     pub well: PathBuf,
-    /// Transverse model 1, 2 or 3.
-    pub model: i32,
-    /// Target transverse node spacing, m.
-    pub node_spacing: f64,
+    /// Transverse model 1, 2 or 3 in place of well.toml's; `None`: well.toml's.
+    pub model: Option<i32>,
+    /// Target transverse node spacing, m, in place of well.toml's; `None`: well.toml's.
+    pub node_spacing: Option<f64>,
     /// The well's pumping-unit model drives (true) or the input does (false).
     pub use_internal_unit: bool,
 }
@@ -83,20 +83,32 @@ pub trait CoSimModel: Send {
     fn tubing_wear_depth(&self) -> f64;
     /// A deep copy (for fmi2GetFMUstate).
     fn clone_box(&self) -> Box<dyn CoSimModel>;
+    /// The transverse model and target node spacing the model runs with (the parameters'
+    /// where set, else well.toml's).
+    fn transverse(&self) -> Transverse;
+}
+
+/// The transverse settings a model was built with, and where each came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transverse {
+    /// Transverse model 1, 2 or 3.
+    pub model: i32,
+    /// Target node spacing, m.
+    pub node_spacing: f64,
+    /// `model` is the FMU parameter's (true) or well.toml's (false).
+    pub model_from_parameter: bool,
+    /// `node_spacing` is the FMU parameter's (true) or well.toml's (false).
+    pub node_spacing_from_parameter: bool,
 }
 
 /// Build the model for a configuration: [`crate::sim_model::SimModel`], the coupled
 /// simulation of `rodwear-sim`.
 pub fn build(config: &ModelConfig) -> Result<Box<dyn CoSimModel>, ModelError> {
-    if !(1..=3).contains(&config.model) {
-        return Err(ModelError::BadModel {
-            model: config.model,
-        });
+    if let Some(model) = config.model.filter(|m| !(1..=3).contains(m)) {
+        return Err(ModelError::BadModel { model });
     }
-    if !(config.node_spacing.is_finite() && config.node_spacing > 0.0) {
-        return Err(ModelError::BadNodeSpacing {
-            value: config.node_spacing,
-        });
+    if let Some(value) = config.node_spacing.filter(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(ModelError::BadNodeSpacing { value });
     }
     if !config.well.exists() {
         return Err(ModelError::WellNotFound {

@@ -4,40 +4,56 @@
 use rodwear_sim::{SimOptions, Simulation};
 use rodwear_well::{load_well, TransverseModel};
 
-use crate::model::{CoSimModel, Drive, ModelConfig, ModelError, Outputs};
+use crate::model::{CoSimModel, Drive, ModelConfig, ModelError, Outputs, Transverse};
 use crate::variables::CONTACT_BINS;
 
 /// `rodwear_sim::Simulation` stepped by the FMU.
 #[derive(Clone)]
 pub struct SimModel {
     sim: Simulation,
+    transverse: Transverse,
 }
 
 impl SimModel {
-    /// Load the well, apply the FMU's parameters over well.toml's, and build the simulation.
+    /// Load the well and build the simulation. The FMU's `model` and `node_spacing` replace
+    /// well.toml's only where the master set them (`Some`); otherwise the well's stand.
     pub fn build(config: &ModelConfig) -> Result<SimModel, ModelError> {
-        let model =
-            TransverseModel::from_number(i64::from(config.model)).ok_or(ModelError::BadModel {
-                model: config.model,
-            })?;
+        let model = config
+            .model
+            .map(|m| {
+                TransverseModel::from_number(i64::from(m)).ok_or(ModelError::BadModel { model: m })
+            })
+            .transpose()?;
         let mut well = load_well(&config.well).map_err(|e| ModelError::Input(e.to_string()))?;
-        well.transverse.model = model;
-        well.transverse.node_spacing = config.node_spacing;
-        // The FMU's parameters replace well.toml's: the well must pass its checks again.
-        well.validate().map_err(|e| {
-            ModelError::Input(format!(
-                "{e} (the FMU's parameters over {})",
-                well.toml_path.display()
-            ))
-        })?;
+        if let Some(model) = model {
+            well.transverse.model = model;
+        }
+        if let Some(node_spacing) = config.node_spacing {
+            well.transverse.node_spacing = node_spacing;
+        }
+        if model.is_some() || config.node_spacing.is_some() {
+            // The FMU's parameters replace well.toml's: the well must pass its checks again.
+            well.validate().map_err(|e| {
+                ModelError::Input(format!(
+                    "{e} (the FMU's parameters over {})",
+                    well.toml_path.display()
+                ))
+            })?;
+        }
+        let transverse = Transverse {
+            model: i32::from(well.transverse.model.number()),
+            node_spacing: well.transverse.node_spacing,
+            model_from_parameter: model.is_some(),
+            node_spacing_from_parameter: config.node_spacing.is_some(),
+        };
         let opts = SimOptions {
-            model: Some(model),
+            model: Some(well.transverse.model),
             depth_bins: CONTACT_BINS,
             ..SimOptions::default()
         };
         let sim =
             Simulation::new(&well, &opts).map_err(|e| ModelError::Simulation(e.to_string()))?;
-        Ok(SimModel { sim })
+        Ok(SimModel { sim, transverse })
     }
 }
 
@@ -74,19 +90,80 @@ impl CoSimModel for SimModel {
     fn clone_box(&self) -> Box<dyn CoSimModel> {
         Box::new(self.clone())
     }
+
+    fn transverse(&self) -> Transverse {
+        self.transverse
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    use std::path::{Path, PathBuf};
+
+    fn wells() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../wells")
+    }
+
     fn config(node_spacing: f64) -> ModelConfig {
         ModelConfig {
-            well: std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../wells/paper-example"),
-            model: 1,
-            node_spacing,
+            well: wells().join("paper-example"),
+            model: Some(1),
+            node_spacing: Some(node_spacing),
             use_internal_unit: true,
         }
+    }
+
+    fn built(well: PathBuf, model: Option<i32>, node_spacing: Option<f64>) -> Transverse {
+        let config = ModelConfig {
+            well,
+            model,
+            node_spacing,
+            use_internal_unit: true,
+        };
+        match SimModel::build(&config) {
+            Ok(m) => m.transverse(),
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// wells/s-shaped: `node_spacing = "12.5 ft"` (3.81 m), not the FMU's old 0.5 m.
+    #[test]
+    fn issue_11_the_wells_node_spacing_stands_unless_the_parameter_is_set() {
+        let s_shaped = wells().join("s-shaped");
+        let t = built(s_shaped.clone(), None, None);
+        assert!((t.node_spacing - 12.5 * 0.3048).abs() < 1e-12, "{t:?}");
+        assert!(!t.node_spacing_from_parameter && !t.model_from_parameter);
+        assert_eq!(t.model, 1);
+        let t = built(s_shaped, None, Some(2.54));
+        assert!((t.node_spacing - 2.54).abs() < 1e-15, "{t:?}");
+        assert!(t.node_spacing_from_parameter && !t.model_from_parameter);
+    }
+
+    #[test]
+    fn issue_11_the_wells_transverse_model_stands_unless_the_parameter_is_set() {
+        let dir = std::env::temp_dir().join(format!("rodwear-fmu-model-2-{}", std::process::id()));
+        let copy = || -> std::io::Result<()> {
+            std::fs::create_dir_all(&dir)?;
+            let source = wells().join("paper-example");
+            let toml = std::fs::read_to_string(source.join("well.toml"))?;
+            let toml = toml.replace("[transverse]\nmodel = 1", "[transverse]\nmodel = 2");
+            assert!(
+                toml.contains("model = 2"),
+                "paper-example's [transverse] changed"
+            );
+            std::fs::write(dir.join("well.toml"), toml)?;
+            std::fs::copy(source.join("survey.csv"), dir.join("survey.csv"))?;
+            Ok(())
+        };
+        copy().unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+        let own = built(dir.clone(), None, None);
+        let set = built(dir.clone(), Some(3), None);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!((own.model, own.model_from_parameter), (2, false));
+        assert!((own.node_spacing - 0.5).abs() < 1e-15);
+        assert_eq!((set.model, set.model_from_parameter), (3, true));
     }
 
     #[test]

@@ -86,6 +86,8 @@ pub enum FmuError {
         function: &'static str,
         what: &'static str,
     },
+    #[error("{function}: FMUstate is not a live state of this instance (not handed out by its fmi2GetFMUstate, already freed with fmi2FreeFMUstate, or another instance's)")]
+    UnknownFmuState { function: &'static str },
     #[error("{function}: unknown log category \"{category}\"")]
     UnknownLogCategory {
         function: &'static str,
@@ -103,7 +105,9 @@ pub struct Params {
     /// Kept as a C string so `fmi2GetString` can hand out a pointer that stays valid until
     /// the parameter is set again, the instance is reset or freed.
     pub well: CString,
+    /// 1, 2 or 3; 0 (the start value): well.toml's `transverse.model`.
     pub model: i32,
+    /// Target node spacing, m; 0 (the start value): well.toml's `transverse.node_spacing`.
     pub node_spacing: f64,
     pub use_internal_unit: bool,
 }
@@ -291,8 +295,8 @@ impl Slave {
     fn config(&self) -> Result<ModelConfig, FmuError> {
         Ok(ModelConfig {
             well: self.well_path()?,
-            model: self.params.model,
-            node_spacing: self.params.node_spacing,
+            model: (self.params.model != 0).then_some(self.params.model),
+            node_spacing: (self.params.node_spacing != 0.0).then_some(self.params.node_spacing),
             use_internal_unit: self.params.use_internal_unit,
         })
     }
@@ -301,15 +305,26 @@ impl Slave {
     fn ensure_model(&mut self) -> Result<(), FmuError> {
         if self.model.is_none() {
             let config = self.config()?;
-            self.model = Some(model::build(&config)?);
+            let built = model::build(&config)?;
+            let t = built.transverse();
+            self.model = Some(built);
             self.mark_outputs_stale();
+            let from = |parameter: bool, name: &str| {
+                if parameter {
+                    format!("parameter {name}")
+                } else {
+                    "well.toml".to_string()
+                }
+            };
             self.events.push((
                 "logEvents",
                 format!(
-                    "well {} loaded: model {}, node spacing {} m, {}",
+                    "well {} loaded: model {} ({}), node spacing {} m ({}), {}",
                     config.well.display(),
-                    config.model,
-                    config.node_spacing,
+                    t.model,
+                    from(t.model_from_parameter, "model"),
+                    t.node_spacing,
+                    from(t.node_spacing_from_parameter, "node_spacing"),
                     if config.use_internal_unit {
                         "internal pumping unit"
                     } else {
@@ -433,19 +448,23 @@ impl Slave {
         match (spec.id, value) {
             (VarId::Well, Value::String(s)) => self.params.well = s.to_owned(),
             (VarId::Model, Value::Integer(m)) => {
-                if !(1..=3).contains(&m) {
+                if !(0..=3).contains(&m) {
                     return Err(invalid(
                         m.to_string(),
-                        "the transverse model must be 1, 2 or 3",
+                        "the transverse model must be 1, 2 or 3, or 0 for well.toml's",
                     ));
                 }
                 self.params.model = m;
             }
             (VarId::NodeSpacing, Value::Real(x)) => {
-                if !(x.is_finite() && x > 0.0) {
-                    return Err(invalid(x.to_string(), "must be positive and finite"));
+                if !(x.is_finite() && x >= 0.0) {
+                    return Err(invalid(
+                        x.to_string(),
+                        "must be finite and positive, or 0 for well.toml's",
+                    ));
                 }
-                self.params.node_spacing = x;
+                // -0 is 0: the well's own spacing
+                self.params.node_spacing = x + 0.0;
             }
             (VarId::UseInternalUnit, Value::Boolean(b)) => self.params.use_internal_unit = b,
             (VarId::PolishedRodPosition, Value::Real(x)) => {
@@ -610,10 +629,67 @@ mod tests {
     #[test]
     fn start_values_parse() {
         let p = Params::from_start_values();
-        assert_eq!(p.model, 1);
-        assert!((p.node_spacing - 0.5).abs() < 1e-15);
+        assert_eq!(p.model, 0);
+        assert_eq!(p.node_spacing.to_bits(), 0.0_f64.to_bits());
         assert!(p.use_internal_unit);
         assert!(p.well.as_bytes().is_empty());
+    }
+
+    fn set(slave: &mut Slave, id: VarId, value: Value<'_>) -> Result<(), FmuError> {
+        let spec = variables::spec(id);
+        slave.set("fmi2Set", spec.ty, spec.vr, value)
+    }
+
+    /// Issue 11: the start values leave the well's transverse settings in place; a value the
+    /// master sets replaces them, and fmi2Reset brings the well's back.
+    #[test]
+    fn issue_11_model_and_node_spacing_apply_only_when_set() {
+        let mut slave = Slave::new(None);
+        slave.params.well = CString::new("/some/well").unwrap_or_default();
+        let config = slave.config().map_err(|e| e.to_string());
+        assert_eq!(
+            config.as_ref().map(|c| (c.model, c.node_spacing)),
+            Ok((None, None))
+        );
+        assert_eq!(set(&mut slave, VarId::Model, Value::Integer(2)), Ok(()));
+        assert_eq!(
+            set(&mut slave, VarId::NodeSpacing, Value::Real(3.81)),
+            Ok(())
+        );
+        let config = slave.config().map_err(|e| e.to_string());
+        assert_eq!(
+            config.as_ref().map(|c| (c.model, c.node_spacing)),
+            Ok((Some(2), Some(3.81)))
+        );
+        // 0 again: the well's
+        assert_eq!(set(&mut slave, VarId::Model, Value::Integer(0)), Ok(()));
+        assert_eq!(
+            set(&mut slave, VarId::NodeSpacing, Value::Real(-0.0)),
+            Ok(())
+        );
+        let config = slave.config().map_err(|e| e.to_string());
+        assert_eq!(
+            config.as_ref().map(|c| (c.model, c.node_spacing)),
+            Ok((None, None))
+        );
+        for bad in [-1, 4] {
+            let e = set(&mut slave, VarId::Model, Value::Integer(bad));
+            assert!(
+                matches!(e, Err(FmuError::InvalidValue { .. })),
+                "{bad}: {e:?}"
+            );
+        }
+        for bad in [-0.5, f64::NAN, f64::INFINITY] {
+            let e = set(&mut slave, VarId::NodeSpacing, Value::Real(bad));
+            assert!(
+                matches!(e, Err(FmuError::InvalidValue { .. })),
+                "{bad}: {e:?}"
+            );
+        }
+        assert_eq!(set(&mut slave, VarId::Model, Value::Integer(3)), Ok(()));
+        slave.reset();
+        assert_eq!(slave.params.model, 0);
+        assert_eq!(slave.params.node_spacing.to_bits(), 0.0_f64.to_bits());
     }
 
     #[test]

@@ -125,6 +125,9 @@ pub struct VarSpec {
     pub initial: Initial,
     /// Start value as written into the XML and parsed for the instance's defaults.
     pub start: Option<&'static str>,
+    /// `min` and `max` attributes of the XML: the range `fmi2Set*` accepts (Real and Integer).
+    pub min: Option<&'static str>,
+    pub max: Option<&'static str>,
     pub unit: Option<&'static str>,
     pub description: &'static str,
 }
@@ -140,6 +143,8 @@ const PARAMETER: VarSpec = VarSpec {
     variability: Variability::Fixed,
     initial: Initial::Exact,
     start: None,
+    min: None,
+    max: None,
     unit: None,
     description: "",
 };
@@ -169,19 +174,24 @@ pub const VARIABLES: &[VarSpec] = &[
         name: "model",
         vr: 1,
         ty: VarType::Integer,
-        start: Some("1"),
-        description: "Transverse model of the seed paper: 1, 2 or 3 (overrides [transverse] \
-                      model of well.toml)",
+        start: Some("0"),
+        min: Some("0"),
+        max: Some("3"),
+        description: "Transverse model of the seed paper: 0 (the start value): [transverse] \
+                      model of well.toml; 1, 2 or 3: that model instead of the well's",
         ..PARAMETER
     },
     VarSpec {
         id: VarId::NodeSpacing,
         name: "node_spacing",
         vr: 2,
-        start: Some("0.5"),
+        start: Some("0"),
+        min: Some("0"),
         unit: Some("m"),
-        description: "Target transverse node spacing (overrides [transverse] node_spacing of \
-                      well.toml)",
+        description: "Target transverse node spacing: 0 (the start value): [transverse] \
+                      node_spacing of well.toml; otherwise that spacing instead of the well's, \
+                      checked against the well like well.toml's (at least 0.05 m, at most a \
+                      rod's length)",
         ..PARAMETER
     },
     VarSpec {
@@ -389,6 +399,29 @@ mod tests {
                 VarType::Real
             };
             assert!(lookup(v.vr, other).is_none());
+        }
+    }
+
+    #[test]
+    fn start_values_lie_within_min_and_max() {
+        for s in VARIABLES {
+            let Some(start) = s.start else { continue };
+            for (bound, below) in [(s.min, true), (s.max, false)] {
+                let Some(bound) = bound else { continue };
+                let (start, bound): (f64, f64) = match (start.parse(), bound.parse()) {
+                    (Ok(a), Ok(b)) => (a, b),
+                    _ => panic!("{}: {start} or {bound} is not a number", s.name),
+                };
+                assert!(
+                    if below {
+                        bound <= start
+                    } else {
+                        start <= bound
+                    },
+                    "{}: start {start}, bound {bound}",
+                    s.name
+                );
+            }
         }
     }
 

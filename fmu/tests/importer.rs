@@ -506,14 +506,17 @@ fn illegal_call_sequences_are_errors_not_crashes() {
     assert_eq!(inst.setup(0.0), OK);
     assert_eq!(inst.init(), OK);
     assert_eq!(inst.set_integer("model", 2), ERROR);
-    // serialisation is not supported: an error with a message
+    // serialisation is not supported: an error with a message, for a live state too
     assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    let (status, mut state) = inst.get_state();
+    assert_eq!(status, OK);
     let mut size = 0usize;
     assert_eq!(
-        unsafe { (fmi.serialized_size)(inst.c, ptr::null_mut(), &mut size) },
+        unsafe { (fmi.serialized_size)(inst.c, state, &mut size) },
         ERROR
     );
     assert!(inst.log.errors().last().unwrap().contains("not supported"));
+    assert_eq!(unsafe { (fmi.free_fmu_state)(inst.c, &mut state) }, OK);
     // every error was logged, each once (the null component has no logger to report to)
     assert_eq!(inst.log.errors().len(), 11, "{:?}", inst.log.errors());
 }
@@ -723,4 +726,168 @@ fn the_models_time_zero_is_the_experiments_start_time() {
     assert_eq!(inst.init(), OK);
     let from_three = record(&inst, 3.0, &steps);
     assert!(same_bits(&from_zero, &from_three));
+}
+
+#[test]
+fn issue_11_an_empty_or_blank_guid_gives_null_and_a_message() {
+    let fmi = load();
+    for given in ["", " ", "\t "] {
+        let log = match Instance::new(&fmi, "a", given) {
+            Ok(_) => panic!("instantiated with the GUID {given:?}"),
+            Err(log) => log,
+        };
+        let errors = log.errors();
+        assert_eq!(errors.len(), 1, "{given:?}: {errors:?}");
+        assert!(
+            errors[0].contains("fmuGUID is empty") && errors[0].contains(&guid()),
+            "{errors:?}"
+        );
+    }
+    // the right GUID with a space around it differs from it
+    let padded = format!(" {} ", guid());
+    assert!(Instance::new(&fmi, "a", &padded).is_err());
+}
+
+impl Instance<'_> {
+    fn log_events(&self) {
+        let category = CString::new("logEvents").unwrap();
+        let p = category.as_ptr();
+        assert_eq!(
+            unsafe { (self.fmi.set_debug_logging)(self.c, 1, 1, &p) },
+            OK
+        );
+    }
+
+    fn get_state(&self) -> (Status, *mut c_void) {
+        let mut state: *mut c_void = ptr::null_mut();
+        let status = unsafe { (self.fmi.get_fmu_state)(self.c, &mut state) };
+        (status, state)
+    }
+}
+
+/// wells/s-shaped has `node_spacing = "12.5 ft"`: the FMU ran it at its parameter's 0.5 m.
+#[test]
+fn issue_11_the_wells_node_spacing_is_used_unless_the_master_sets_it() {
+    let fmi = load();
+    let well = wells_dir().join("s-shaped");
+    let run = |node_spacing: Option<f64>| {
+        let inst = Instance::new(&fmi, "s", &guid()).unwrap();
+        inst.log_events();
+        assert_eq!(inst.set_string("well", well.to_str().unwrap()), OK);
+        if let Some(x) = node_spacing {
+            assert_eq!(inst.set_real("node_spacing", x), OK);
+        }
+        assert_eq!(inst.setup(0.0), OK);
+        assert_eq!(inst.init(), OK, "{:?}", inst.log.errors());
+        let parameter = inst.real("node_spacing");
+        let loaded = inst
+            .log
+            .texts()
+            .into_iter()
+            .find(|m| m.contains("loaded"))
+            .unwrap();
+        (parameter, loaded, record(&inst, 0.0, &[0.01; 20]))
+    };
+    let (parameter, own_log, own) = run(None);
+    assert_eq!(parameter.to_bits(), 0.0_f64.to_bits(), "the start value");
+    assert!(
+        own_log.contains("node spacing 3.81 m (well.toml)")
+            && own_log.contains("model 1 (well.toml)"),
+        "{own_log}"
+    );
+    let (_, same_log, same) = run(Some(12.5 * 0.3048));
+    assert!(
+        same_log.contains("node spacing 3.81 m (parameter node_spacing)"),
+        "{same_log}"
+    );
+    assert!(same_bits(&own, &same));
+    let (_, other_log, other) = run(Some(2.54));
+    assert!(other_log.contains("node spacing 2.54 m"), "{other_log}");
+    assert!(!same_bits(&own, &other));
+}
+
+#[test]
+fn issue_11_out_of_range_model_and_node_spacing_are_refused_when_set() {
+    let fmi = load();
+    let inst = Instance::new(&fmi, "a", &guid()).unwrap();
+    assert_eq!(inst.set_integer("model", 4), ERROR);
+    assert!(inst.log.errors().last().unwrap().contains("model = 4"));
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    assert_eq!(inst.set_real("node_spacing", -1.0), ERROR);
+    assert_eq!(unsafe { (fmi.reset)(inst.c) }, OK);
+    // positive but under the well's 0.05 m floor: refused with the well's check, at the end of
+    // initialisation
+    assert_eq!(inst.set_real("node_spacing", 0.01), OK);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.init(), ERROR);
+    let errors = inst.log.errors();
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.contains("transverse.node_spacing")
+                && e.contains("the FMU's parameters over")),
+        "{errors:?}"
+    );
+}
+
+#[test]
+fn issue_11_freed_foreign_and_made_up_fmu_states_are_errors() {
+    let fmi = load();
+    let a = Instance::new(&fmi, "a", &guid()).unwrap();
+    let b = Instance::new(&fmi, "b", &guid()).unwrap();
+    for inst in [&a, &b] {
+        assert_eq!(inst.setup(0.0), OK);
+        assert_eq!(inst.init(), OK);
+    }
+    let (status, mut freed) = a.get_state();
+    assert_eq!(status, OK);
+    let kept = freed;
+    assert_eq!(unsafe { (fmi.free_fmu_state)(a.c, &mut freed) }, OK);
+    assert!(freed.is_null());
+    let (status, live) = a.get_state();
+    assert_eq!(status, OK);
+    assert_ne!(live, kept, "a handle is never handed out twice");
+    let made_up = 0x1234_usize as *mut c_void;
+    let mut size = 0usize;
+    for (bad, what) in [(kept, "freed"), (made_up, "made up")] {
+        assert_eq!(unsafe { (fmi.set_fmu_state)(a.c, bad) }, ERROR, "{what}");
+        assert_eq!(unsafe { (fmi.reset)(a.c) }, OK);
+        let mut p = bad;
+        assert_eq!(
+            unsafe { (fmi.free_fmu_state)(a.c, &mut p) },
+            ERROR,
+            "{what}"
+        );
+        assert_eq!(p, bad, "{what}: left as it was");
+        assert_eq!(unsafe { (fmi.serialized_size)(a.c, bad, &mut size) }, ERROR);
+        let errors = a.log.errors();
+        let last3 = &errors[errors.len() - 3..];
+        for (e, function) in last3.iter().zip([
+            "fmi2SetFMUstate",
+            "fmi2FreeFMUstate",
+            "fmi2SerializedFMUstateSize",
+        ]) {
+            assert!(
+                e.starts_with(function) && e.contains("not a live state of this instance"),
+                "{what}: {e}"
+            );
+        }
+    }
+    // a's live state is not b's
+    assert_eq!(unsafe { (fmi.set_fmu_state)(b.c, live) }, ERROR);
+    assert!(b
+        .log
+        .errors()
+        .last()
+        .unwrap()
+        .contains("another instance's"));
+    // overwriting through a handle that is not live is refused too
+    let mut p = kept;
+    assert_eq!(unsafe { (fmi.get_fmu_state)(a.c, &mut p) }, ERROR);
+    // the live one still works, and a second get through it overwrites it in place
+    assert_eq!(unsafe { (fmi.set_fmu_state)(a.c, live) }, OK);
+    let mut again = live;
+    assert_eq!(unsafe { (fmi.get_fmu_state)(a.c, &mut again) }, OK);
+    assert_eq!(again, live);
+    // a state left unfreed goes with its instance (fmi2FreeInstance in Drop)
 }
