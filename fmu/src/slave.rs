@@ -130,12 +130,14 @@ impl Params {
 
 /// The input `polished_rod_position` and how it is held over a communication step.
 ///
-/// First-order hold, extrapolated: over the step from `t` to `t + h` the polished rod moves at
-/// constant speed from where it is to `u(t) + u'(t) h`, where `u(t)` is the value set before
-/// `fmi2DoStep` and `u'(t)` is the derivative set with `fmi2SetRealInputDerivatives`
-/// (order 1), or, without one, the slope from the previous communication point's value. The
-/// rod's position stays continuous and does not lag the master's signal; for a smooth
-/// signal the position error at the end of a step is O(h^2 u'').
+/// First-order hold, extrapolated: over the step from `t` to `t + h` the master's signal is the
+/// line through `u(t)` with slope `u'(t)`, where `u(t)` is the value set before `fmi2DoStep`
+/// and `u'(t)` is the derivative set with `fmi2SetRealInputDerivatives` (order 1), or, without
+/// one, the slope from the previous communication point's value. The simulation follows that
+/// line from where the rod stands, taking up the offset left by the previous line gradually
+/// (`rodwear_sim::Simulation`): the rod's position stays continuous, does not lag the master's
+/// signal, and its speed has no spikes when the steps vary; for a smooth signal the position
+/// error is O(h^2 u'').
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputHold {
     pub value: f64,
@@ -153,13 +155,17 @@ impl InputHold {
         }
     }
 
-    /// The position the rod reaches at `t + h`.
-    fn target(&self, t: f64, h: f64) -> f64 {
-        let slope = self.derivative.unwrap_or_else(|| match self.previous {
+    /// The slope of the held signal over the step starting at `t`, m/s.
+    fn slope(&self, t: f64) -> f64 {
+        self.derivative.unwrap_or_else(|| match self.previous {
             Some((tp, up)) if t > tp => (self.value - up) / (t - tp),
             _ => 0.0,
-        });
-        self.value + slope * h
+        })
+    }
+
+    /// The position the held signal reaches at `t + h`.
+    fn target(&self, t: f64, h: f64) -> f64 {
+        self.value + self.slope(t) * h
     }
 }
 
@@ -363,6 +369,7 @@ impl Slave {
         } else {
             Drive::PolishedRod {
                 position_m: self.input.target(t, h),
+                speed_m_per_s: self.input.slope(t),
             }
         };
         let model = self.model.as_mut().ok_or(FmuError::IllegalCall {

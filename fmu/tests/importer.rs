@@ -594,17 +594,27 @@ fn input_drives_the_polished_rod_when_the_internal_unit_is_off() {
     assert_eq!(inst.set_boolean("use_internal_unit", false), OK);
     assert_eq!(inst.setup(0.0), OK);
     assert_eq!(inst.init(), OK);
-    // a ramp at 0.3 m/s: with the first-order hold the rod follows it without lag
+    // a ramp at 0.3 m/s: the first step has no slope yet (the rod ends it 3 mm behind); the
+    // rod then moves at the ramp's speed plus the offset over the longest step, so the offset
+    // shrinks every step (at least by the share of the step after the internal grid point)
+    // and the rod follows the ramp without lag
     let h = 0.01;
     let mut t = 0.0;
-    for _ in 0..100 {
+    let mut last_error = f64::INFINITY;
+    for k in 0..100 {
         assert_eq!(inst.set_real("polished_rod_position", 0.3 * t), OK);
         assert_eq!(inst.step(t, h), OK);
         t += h;
-        let d = inst.real("polished_rod_displacement");
-        if t > 2.0 * h {
-            assert!((d - 0.3 * t).abs() < 1e-9, "t {t}: {d}");
+        let error = (inst.real("polished_rod_displacement") - 0.3 * t).abs();
+        if k == 0 {
+            assert!((error - 0.3 * h).abs() < 1e-12, "first step: {error}");
+        } else if error > 1e-12 {
+            assert!(error < last_error, "step {k}: {error} after {last_error}");
         }
+        if k >= 40 {
+            assert!(error < 1e-9, "t {t}: {error}");
+        }
+        last_error = error;
     }
 }
 

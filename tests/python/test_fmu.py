@@ -318,10 +318,17 @@ def harmonic(t, stroke=6.0, period=10.0):
     return 0.5 * stroke * (1.0 - np.cos(2.0 * np.pi * t / period))
 
 
+# The FMU's internal grid step on paper-example is below this (its RK4 limit), s.
+H_GRID = 5e-3
+
+
 def hold_error_bound(h, stroke, period):
     """End-of-step position error of the FMU's extrapolated first-order hold on a harmonic
-    input: h^2 max|u''| = h^2 (S/2) w^2 (plus rounding)."""
-    return h * h * 0.5 * stroke * (2.0 * np.pi / period) ** 2 * (1.0 + 1e-6) + 1e-12
+    input: each step's extrapolation ends h^2 max|u''| = h^2 (S/2) w^2 off the signal; the FMU
+    takes that offset up gradually, at offset / h per unit time, from the end of its last grid
+    step (up to H_GRID past the communication point), so what is left at the end of a step
+    stays below h^2 max|u''| (1 + H_GRID / h) (plus rounding)."""
+    return h * h * 0.5 * stroke * (2.0 * np.pi / period) ** 2 * (1.0 + H_GRID / h) * (1.0 + 1e-6) + 1e-12
 
 
 def input_signal(t, x):
@@ -367,7 +374,7 @@ def test_input_equal_to_the_internal_unit_gives_the_internal_units_loads(fmu, in
     assert np.abs(r["polished_rod_displacement"] - harmonic(r["time"])).max() <= bound
     # the internal unit's outputs are linear between the FMU's internal grid points (steps
     # below 5 ms on this well): off the harmonic by at most h^2/8 max|u''|
-    grid = (5e-3) ** 2 / 8.0 * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
+    grid = H_GRID**2 / 8.0 * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
     assert np.abs(ref["polished_rod_displacement"] - harmonic(ref["time"])).max() <= grid
     assert np.abs(r["polished_rod_displacement"] - ref["polished_rod_displacement"]).max() <= bound + grid
     area = np.pi * 0.022**2 / 4.0  # paper-example rods: 22 mm, 210 GPa, 7800 kg/m3
@@ -375,7 +382,7 @@ def test_input_equal_to_the_internal_unit_gives_the_internal_units_loads(fmu, in
     # the FMU's internal grid does not stop at the communication points: up to one grid step
     # (< 5 ms here) runs on the extrapolated input, and the rod then rejoins the master's path
     # within a grid step, so the speed is off by up to (h + h_grid) max|u''|
-    load_bound = 2.0 * impedance * (0.01 + 5e-3) * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
+    load_bound = 2.0 * impedance * (0.01 + H_GRID) * 0.5 * 6.0 * (2.0 * np.pi / 10.0) ** 2
     for name in ["polished_rod_load", "pump_load"]:
         err = np.abs(r[name] - ref[name]).max()
         assert err <= load_bound, (name, err, load_bound)

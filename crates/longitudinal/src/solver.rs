@@ -587,7 +587,10 @@ impl AxialSolver {
     /// velocities: 3/2 v^{n-1/2} - 1/2 v^{n-3/2} for uniform steps; for steps h' then h,
     /// `v^{n-1/2} + (v^{n-1/2} - v^{n-3/2}) h / (h + h')`).
     pub fn velocity(&self) -> Vec<f64> {
-        if self.h_before > 0.0 && self.h_last != self.h_before {
+        // Exact comparison on purpose: equal steps keep the uniform formula's bits.
+        #[allow(clippy::float_cmp)]
+        let uniform = self.h_last == self.h_before;
+        if self.h_before > 0.0 && !uniform {
             let r = self.h_last / (self.h_last + self.h_before);
             return self
                 .v_half

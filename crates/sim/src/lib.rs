@@ -54,7 +54,7 @@
 //!
 //! // Stepping (FMU): 10 ms communication steps, polished rod driven from outside.
 //! let mut sim = Simulation::new(&well, &SimOptions::default()).unwrap();
-//! sim.step(0.01, Drive::PolishedRod { position_m: 0.001 }).unwrap();
+//! sim.step(0.01, Drive::PolishedRod { position_m: 0.001, speed_m_per_s: 0.1 }).unwrap();
 //! let out = sim.outputs();                  // loads, max contact force and its MD, wear, bins
 //! sim.reset().unwrap();
 //! ```

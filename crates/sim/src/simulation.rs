@@ -14,9 +14,10 @@ use crate::setup::{geometry_table, transverse_setup, wear_accumulator, SimOption
 pub enum Drive {
     /// The well's own pumping unit.
     Internal,
-    /// A polished-rod position from outside (FMU input), m, positive down from the top of the
-    /// stroke, reached at the end of the step.
-    PolishedRod { position_m: f64 },
+    /// A polished-rod path from outside (FMU input): the master's signal over the step is the
+    /// straight line through `position_m` (m, positive down from the top of the stroke) at the
+    /// end of the step with slope `speed_m_per_s` (m/s).
+    PolishedRod { position_m: f64, speed_m_per_s: f64 },
 }
 
 /// The live outputs of a [`Simulation`] (the FMU's output variables).
@@ -62,9 +63,10 @@ pub struct Outputs {
 /// that grid point on (a decision taken on the grid state alone, so still independent of the
 /// caller's steps).
 ///
-/// Driven by an outside polished-rod position ([`Drive::PolishedRod`]), the rod goes in a
-/// straight line from where it stands to the given position at the end of the step; grid
-/// steps past the end of the step extrapolate that line until the next step sets a new one.
+/// Driven by an outside polished-rod path ([`Drive::PolishedRod`]: the master's line over the
+/// step), the rod follows that line, taking up any offset from the previous line gradually
+/// (see `set_drive_line`); grid steps past the end of the step extrapolate it until the next
+/// step sets a new one.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     well: Well,
@@ -104,9 +106,10 @@ struct Grid {
     before: Option<(Outputs, f64)>,
     /// Polished-rod path of an outside drive: (t0, position at t0, speed), m and m/s.
     line: (f64, f64, f64),
-    /// The outside drive's last target position (m) and its last segment's speed and length
-    /// (m/s, s; None before the first step).
-    last_drive: (f64, Option<(f64, f64)>),
+    /// The outside drive's last slope and step length (m/s, s; None before the first step).
+    last_drive: Option<(f64, f64)>,
+    /// Longest step of the outside drive so far, s.
+    longest_step: f64,
     /// Polished-rod acceleration estimate of the outside drive, m/s2.
     top_acceleration: f64,
 }
@@ -121,7 +124,8 @@ impl Grid {
             design_tension: 0.0,
             before: None,
             line: (0.0, position, 0.0),
-            last_drive: (position, None),
+            last_drive: None,
+            longest_step: 0.0,
             top_acceleration: 0.0,
         }
     }
@@ -202,8 +206,7 @@ impl Simulation {
     /// the internal step; see the type's doc for the grid). On each grid step the longitudinal
     /// model moves first, then the transverse model follows with the axial force varying
     /// linearly over the step; the wear accumulator sees every grid step. With
-    /// [`Drive::PolishedRod`] the polished rod moves on the straight line from its position now
-    /// to the given one at `time + dt`. A step needing more than
+    /// [`Drive::PolishedRod`] the polished rod follows the given line. A step needing more than
     /// [`MAX_INTERNAL_STEPS_PER_STEP`] grid steps is refused before any work.
     pub fn step(&mut self, dt: f64, drive: Drive) -> Result<(), SimError> {
         if !(dt > 0.0 && dt.is_finite()) {
@@ -224,8 +227,12 @@ impl Simulation {
                 max_step_s: MAX_INTERNAL_STEPS_PER_STEP as f64 * self.grid.h,
             });
         }
-        if let Drive::PolishedRod { position_m } = drive {
-            self.set_drive_line(end, position_m);
+        if let Drive::PolishedRod {
+            position_m,
+            speed_m_per_s,
+        } = drive
+        {
+            self.set_drive_line(end, position_m, speed_m_per_s);
         }
         // Grid points within a billionth of a step of `end` count as reaching it.
         while self.grid.state_time < end - 1e-9 * self.grid.h {
@@ -238,33 +245,35 @@ impl Simulation {
         Ok(())
     }
 
-    /// The outside drive's path for the step ending at `end` at `position_m`.
+    /// The outside drive's path for the step ending at `end`: the master's line through
+    /// `position_m` at `end` with slope `speed`.
     ///
-    /// The master's path is the straight segment from its last target to this one; the models
-    /// may already stand up to one grid step past the segment's start, on the extrapolation
-    /// of the previous segment. The rod rejoins the master's segment (extended) at the later
-    /// of `end` and one grid step from the state time, in a straight line: its speed changes
-    /// by at most about twice the change of the master's segment speed, never by an
-    /// amplified spike however short the step, and it is on the master's path from then on.
-    /// The acceleration estimate for the polished-rod load is the change of segment speed
-    /// over the mean of the two segments' lengths.
-    fn set_drive_line(&mut self, end: f64, position_m: f64) {
+    /// The models may stand up to one grid step past the start of the step, on the previous
+    /// line's extension, and the previous line itself ended off the new one by the master's
+    /// extrapolation error. The rod does not jump to the new line, nor make up the offset
+    /// within the step (over a short step that is a speed spike of offset / step, the rod's
+    /// answer to which is a load spike of the rod impedance times it): it moves at the new
+    /// slope less offset / tau, tau the longer of the grid step and the longest step so far
+    /// (never shrinking, so a short step after a long one does not hurry the catch-up): its
+    /// speed is off the master's slope by at most the master's extrapolation error per
+    /// longest step, and the offset decays from step to step. The acceleration estimate for
+    /// the polished-rod load is the change of the master's slope over the mean of the last
+    /// two steps' lengths.
+    fn set_drive_line(&mut self, end: f64, position_m: f64, speed: f64) {
         let g = &mut self.grid;
         let (t0, p0, v0) = g.line;
-        let start = g.time;
-        let dt = end - start;
-        let (previous_target, previous) = g.last_drive;
-        let segment_speed = (position_m - previous_target) / dt;
-        g.top_acceleration = match previous {
-            Some((v_prev, dt_prev)) => (segment_speed - v_prev) / (0.5 * (dt + dt_prev)),
+        let dt = end - g.time;
+        g.top_acceleration = match g.last_drive {
+            Some((v_prev, dt_prev)) => (speed - v_prev) / (0.5 * (dt + dt_prev)),
             None => 0.0,
         };
-        g.last_drive = (position_m, Some((segment_speed, dt)));
+        g.last_drive = Some((speed, dt));
+        g.longest_step = g.longest_step.max(dt);
+        let tau = g.h.max(g.longest_step);
         let ts = g.state_time;
         let p_ts = p0 + v0 * (ts - t0);
-        let rejoin = end.max(ts + g.h);
-        let p_rejoin = previous_target + segment_speed * (rejoin - start);
-        g.line = (ts, p_ts, (p_rejoin - p_ts) / (rejoin - ts));
+        let offset = p_ts - (position_m + speed * (ts - end));
+        g.line = (ts, p_ts, speed - offset / tau);
     }
 
     /// One grid step of the coupled models: the longitudinal model in equal sub-steps within
@@ -276,7 +285,9 @@ impl Simulation {
             Drive::Internal => self.longitudinal.step_internal(h)?,
             Drive::PolishedRod { .. } => {
                 let (t0, p0, v) = self.grid.line;
-                let n = (h / self.longitudinal.max_time_step() - 1e-9).ceil().max(1.0) as usize;
+                let n = (h / self.longitudinal.max_time_step() - 1e-9)
+                    .ceil()
+                    .max(1.0) as usize;
                 let sub = h / n as f64;
                 for k in 1..=n {
                     let tk = self.grid.state_time + sub * k as f64;

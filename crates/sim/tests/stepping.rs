@@ -72,7 +72,10 @@ fn any_cutting_of_time_gives_the_constant_step_outputs_at_shared_times() {
             .iter()
             .map(|(ms, o)| (f(o) - f(&ref_out[*ms as usize - 1].1)).abs())
             .fold(0.0, f64::max);
-        println!("{name}: max |diff| {worst:.3e} ({:.1e} of its range)", worst / scale);
+        println!(
+            "{name}: max |diff| {worst:.3e} ({:.1e} of its range)",
+            worst / scale
+        );
         assert!(worst <= 1e-9 * scale, "{name}: {worst} of {scale}");
     }
 }

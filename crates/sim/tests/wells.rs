@@ -104,9 +104,17 @@ fn stepping_driver_is_finite_and_repeats_after_reset() {
     let period = well.unit.period();
     for k in 1..=100 {
         let t = 0.02 * k as f64;
-        let x = 0.5 * well.unit.stroke * (1.0 - (2.0 * std::f64::consts::PI * t / period).cos());
-        ext.step(0.02, Drive::PolishedRod { position_m: x })
-            .unwrap();
+        let w = 2.0 * std::f64::consts::PI / period;
+        let x = 0.5 * well.unit.stroke * (1.0 - (w * t).cos());
+        let v = 0.5 * well.unit.stroke * w * (w * t).sin();
+        ext.step(
+            0.02,
+            Drive::PolishedRod {
+                position_m: x,
+                speed_m_per_s: v,
+            },
+        )
+        .unwrap();
     }
     let a = ext.outputs();
     let rel = (a.polished_rod_load_n - last.polished_rod_load_n).abs() / last.polished_rod_load_n;
