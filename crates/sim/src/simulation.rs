@@ -349,7 +349,7 @@ impl Simulation {
         };
         // Weight of the later grid point.
         let theta = (1.0 - (self.grid.state_time - self.grid.time) / h).clamp(0.0, 1.0);
-        if theta == 1.0 {
+        if theta >= 1.0 {
             return Outputs {
                 time_s: self.grid.time,
                 ..now
