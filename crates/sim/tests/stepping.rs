@@ -6,6 +6,9 @@
 use rodwear_sim::{Drive, Outputs, SimOptions, Simulation, MAX_INTERNAL_STEPS_PER_STEP};
 use rodwear_well::load_well;
 
+/// One output of [`Outputs`].
+type Field = fn(&Outputs) -> f64;
+
 fn paper() -> Simulation {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../wells/paper-example");
     Simulation::new(&load_well(&dir).unwrap(), &SimOptions::default()).unwrap()
@@ -56,11 +59,11 @@ fn any_cutting_of_time_gives_the_constant_step_outputs_at_shared_times() {
     let mut cut = paper();
     let got = on_whole_ms(&mut cut, &steps);
     assert!(got.len() > 100);
-    let range = |f: fn(&Outputs) -> f64| {
+    let range = |f: Field| {
         let v: Vec<f64> = ref_out.iter().map(|(_, o)| f(o)).collect();
         v.iter().copied().fold(f64::MIN, f64::max) - v.iter().copied().fold(f64::MAX, f64::min)
     };
-    let fields: [(&str, fn(&Outputs) -> f64); 4] = [
+    let fields: [(&str, Field); 4] = [
         ("polished-rod load", |o| o.polished_rod_load_n),
         ("pump load", |o| o.pump_load_n),
         ("position", |o| o.polished_rod_position_m),
@@ -88,7 +91,7 @@ fn a_step_beyond_the_limit_is_refused_before_any_work() {
     let before = sim.outputs_without_wear();
     let err = sim.step(too_long, Drive::Internal).unwrap_err().to_string();
     assert!(err.contains("at most") && err.contains("split it"), "{err}");
-    assert_eq!(sim.time(), 0.0);
+    assert_eq!(sim.time().to_bits(), 0.0_f64.to_bits());
     assert_eq!(sim.outputs_without_wear(), before);
     sim.step(1e9_f64.min(0.5), Drive::Internal).unwrap();
     assert!((sim.time() - 0.5).abs() < 1e-15);
