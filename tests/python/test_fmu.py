@@ -264,19 +264,21 @@ def test_two_cycles_match_rodwear_simulate(fmu, cli_reference, steps_per_sample)
     """Two pumping cycles through fmpy's simulate_fmu: the polished-rod load and the largest
     contact force of the second cycle equal what the CLI records.
 
-    Communication steps are whole multiples of the CLI's transverse time step (10 ms and
-    7.5 ms here), so the FMU integrates on the CLI's time grid; 2 x period = 20 s is a multiple
-    of 10 ms but not of 7.5 ms (the last step is 5 ms).
+    Communication steps of 10 ms and 7.5 ms (2 x period = 20 s is a multiple of 10 ms but not
+    of 7.5 ms: the last step is 5 ms). The FMU integrates on its own internal grid (the RK4
+    limit for 1.25 times the largest tension so far), not on the CLI's, and with the live
+    longitudinal model rather than the CLI's cycle sampled every 5 ms.
 
     Tolerances:
     - polished-rod load: the longitudinal model stops warming up once a cycle's polished-rod
       load changes by less than `periodic_tolerance` (1e-3, relative) from the one before, so
       the live model's second cycle may differ from the recorded cycle by that much of the
       peak load;
-    - max contact force: both integrate the same equations on the same grid with axial
-      loading equal to the above; the FMU's output is sampled only at the communication
-      points, not at every transverse step, so its cycle maximum can fall short of the CLI's
-      by the change of the peak force over half a sampling interval, 2 % allowed.
+    - max contact force: both integrate the same equations with axial loading equal to the
+      above, on different time grids; the FMU's output is sampled only at the communication
+      points (interpolated between its grid points), not at every transverse step, so its
+      cycle maximum can fall short of the CLI's by the change of the peak force over half a
+      sampling interval and by the grids' difference, 2 % allowed (1.6 % measured).
     """
     ref = cli_reference
     period = ref["period"]
