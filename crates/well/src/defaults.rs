@@ -5,7 +5,7 @@
 
 use crate::model::{ContactForceRule, TransverseModel};
 
-use crate::units::{FOOT, INCH, LBF, PSI};
+use crate::units::{FOOT, INCH, LBF, POUND, PSI};
 
 /// Survey file name next to well.toml: `"survey.csv"` (docs/formats.md).
 pub const SURVEY_FILE: &str = "survey.csv";
@@ -34,6 +34,21 @@ pub const API_COUPLINGS: &[(f64, f64)] = &[
     (0.875 * INCH, 1.8125 * INCH),
     (1.0 * INCH, 2.1875 * INCH),
     (1.125 * INCH, 2.375 * INCH),
+];
+/// API RP 11L rod weights in air, couplings included (rod diameter, mass per length), kg/m:
+/// 5/8 in 1.135, 3/4 in 1.634, 7/8 in 2.224, 1 in 2.904, 1-1/8 in 3.676 lb/ft (API RP 11L,
+/// "Recommended Practice for Design Calculations for Sucker Rod Pumping Systems", table of
+/// rod data). The weights field analyses use; steel density times the body and coupling
+/// volumes gives about 4 % less (upsets, wrench squares). Used for a `kind = "rod"` taper of an
+/// API size whose well.toml gives neither `density` nor `weight_per_length`. With the default
+/// modulus ([`STEEL_ELASTIC_MODULUS`]) they give a wave speed of 16,287 to 16,291 ft/s, the
+/// RP 11L field value 16,300 ft/s to 0.1 %.
+pub const API_ROD_WEIGHTS: &[(f64, f64)] = &[
+    (0.625 * INCH, 1.135 * POUND / FOOT),
+    (0.75 * INCH, 1.634 * POUND / FOOT),
+    (0.875 * INCH, 2.224 * POUND / FOOT),
+    (1.0 * INCH, 2.904 * POUND / FOOT),
+    (1.125 * INCH, 3.676 * POUND / FOOT),
 ];
 /// How close (m) a rod diameter must be to an API size to take its coupling default: 0.3 mm
 /// (so a metric 22 mm rod takes the 7/8 in coupling, 46.0 mm, as in the seed paper).
@@ -96,6 +111,15 @@ pub const GUIDE_LENGTH: f64 = 4.0 * INCH;
 /// Wear factor of a polymer guide against the tubing: 2e-11 1/psi, a tenth of steel on steel
 /// (assumption, order of magnitude only; calibrate to the field).
 pub const GUIDE_WEAR_FACTOR: f64 = 2e-11 / PSI;
+
+/// The API RP 11L weight in air (couplings included) for a rod diameter, kg/m, if it is an
+/// API size.
+pub fn api_rod_weight(rod_diameter: f64) -> Option<f64> {
+    API_ROD_WEIGHTS
+        .iter()
+        .find(|(d, _)| (d - rod_diameter).abs() <= API_SIZE_TOLERANCE)
+        .map(|&(_, w)| w)
+}
 
 /// The API coupling outer diameter for a rod diameter, if it is an API size.
 pub fn api_coupling_diameter(rod_diameter: f64) -> Option<f64> {

@@ -60,7 +60,8 @@ fn close(a: f64, b: f64) -> bool {
 fn minimal_well_takes_documented_defaults() {
     let w = parse(BASE).unwrap();
     assert_eq!(w.name, "w");
-    assert!(close(w.rods[0].density, defaults::STEEL_DENSITY));
+    // 22 mm is the API 7/8 in size: its mass per length is the RP 11L weight, 2.224 lb/ft.
+    assert!(close(mass_per_length(&w.rods[0]), 2.224 * 0.45359237 / 0.3048));
     assert!(close(
         w.rods[0].elastic_modulus,
         defaults::STEEL_ELASTIC_MODULUS
@@ -82,6 +83,73 @@ fn minimal_well_takes_documented_defaults() {
     assert_eq!(w.transverse, rodwear_well::TransverseSettings::default());
     // 30.5e6 psi = 210.3 GPa.
     assert!((defaults::STEEL_ELASTIC_MODULUS - 210.29e9).abs() < 0.01e9);
+}
+
+/// Mass per length of a taper, rod body and smeared couplings, kg/m.
+fn mass_per_length(r: &rodwear_well::RodTaper) -> f64 {
+    r.density * r.area() + r.coupling_extra_mass() / r.rod_length
+}
+
+#[test]
+fn api_rod_sizes_weigh_what_api_rp_11l_says_unless_told_otherwise() {
+    let lb_ft = 0.45359237 / 0.3048;
+    let base = BASE.replace("coupling_diameter = \"46 mm\"\n", "");
+    for (size, weight) in [
+        ("0.625 in", 1.135),
+        ("0.75 in", 1.634),
+        ("0.875 in", 2.224),
+        ("1 in", 2.904),
+        ("1.125 in", 3.676),
+    ] {
+        let w = parse(&base.replace("\"22 mm\"", &format!("\"{size}\""))).unwrap();
+        let r = &w.rods[0];
+        let m = mass_per_length(r);
+        assert!(close(m, weight * lb_ft), "{size}: {m} kg/m");
+        // The field wave speed of steel rods, 16,300 ft/s (API RP 11L), follows from the
+        // RP 11L weights and the default modulus 30.5e6 psi to 0.1 %.
+        let a = (r.elastic_modulus * r.area() / m).sqrt() / 0.3048;
+        assert!((a / 16_300.0 - 1.0).abs() < 1e-3, "{size}: {a} ft/s");
+        // The displaced volume stays the geometric one.
+        let volume = m / r.density;
+        let geometric = r.area()
+            + std::f64::consts::PI / 4.0
+                * (r.coupling_diameter.powi(2) - r.diameter.powi(2))
+                * r.coupling_length
+                / r.rod_length;
+        assert!(close(volume, geometric), "{size}");
+    }
+    // An explicit weight overrides; a density gives the geometric mass instead.
+    let w = parse(&base.replacen(
+        "rod_length = \"9 m\"\n",
+        "rod_length = \"9 m\"\nweight_per_length = \"2.3 lb/ft\"\n",
+        1,
+    ))
+    .unwrap();
+    assert!(close(mass_per_length(&w.rods[0]), 2.3 * lb_ft));
+    let w = parse(&base.replacen(
+        "rod_length = \"9 m\"\n",
+        "rod_length = \"9 m\"\ndensity = \"7850 kg/m3\"\n",
+        1,
+    ))
+    .unwrap();
+    assert!(close(w.rods[0].density, 7850.0));
+    assert!(mass_per_length(&w.rods[0]) < 0.97 * 2.224 * lb_ft);
+    // A non-API size keeps the steel density.
+    let w = parse(&BASE.replace("\"22 mm\"", "\"20 mm\"")).unwrap();
+    assert!(close(w.rods[0].density, defaults::STEEL_DENSITY));
+    // Both a density and a weight contradict each other; a weight needs a mass-per-length unit.
+    let e = err(&base.replacen(
+        "rod_length = \"9 m\"\n",
+        "rod_length = \"9 m\"\ndensity = \"7850 kg/m3\"\nweight_per_length = \"2.3 lb/ft\"\n",
+        1,
+    ));
+    assert_err(&e, 10, "rods[0].weight_per_length", "give one of `density` and `weight_per_length`");
+    let e = err(&base.replacen(
+        "rod_length = \"9 m\"\n",
+        "rod_length = \"9 m\"\nweight_per_length = \"2.3 lbf\"\n",
+        1,
+    ));
+    assert_eq!(e.field.as_deref(), Some("rods[0].weight_per_length"), "{e}");
 }
 
 #[test]
@@ -256,7 +324,8 @@ fn physical_sanity() {
             "must not be negative",
         ),
         (
-            "[fluid]\ndensity = \"8000 kg/m3\"",
+            // the 22 mm rod is an API 7/8 in rod: 2.224 lb/ft over its volume, 8,200 kg/m3
+            "[fluid]\ndensity = \"9000 kg/m3\"",
             "fluid.density",
             "not lighter than the rods",
         ),

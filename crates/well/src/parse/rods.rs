@@ -6,7 +6,7 @@ use toml::Spanned;
 use super::ctx::{Ctx, Q};
 use crate::defaults as d;
 use crate::model::{RodKind, RodTaper, Tubing};
-use crate::units::Dimension;
+use crate::units::{Dimension, FOOT, POUND};
 use crate::validate::Val;
 use crate::{InputError, Survey};
 
@@ -21,6 +21,7 @@ pub(super) struct RawRod {
     coupling_diameter: Option<Q>,
     coupling_length: Option<Q>,
     density: Option<Q>,
+    weight_per_length: Option<Q>,
     elastic_modulus: Option<Q>,
 }
 
@@ -164,13 +165,54 @@ fn parse_taper(
         d::COUPLING_LENGTH,
         rl,
     )?;
-    let dens = cx.q_or(
+    let mut dens = cx.q_or(
         &r.density,
         &f("density"),
         Dimension::Density,
         d::STEEL_DENSITY,
         rl,
     )?;
+    // The mass per length: the given weight, or for an API rod size the RP 11L weight, spread
+    // over the body and coupling volumes as an effective density (so the longitudinal model's
+    // smeared mass, the transverse nodes' masses and the displaced volume all follow from it).
+    let weight = match (&r.weight_per_length, &r.density) {
+        (Some(q), Some(_)) => {
+            let w = cx.q(q, &f("weight_per_length"), Dimension::LinearDensity)?;
+            return Err(cx.err_at(
+                &w,
+                "give one of `density` and `weight_per_length`: the mass per length follows from either",
+            ));
+        }
+        (Some(q), None) => {
+            let w = cx.q(q, &f("weight_per_length"), Dimension::LinearDensity)?;
+            check.positive(&w)?;
+            Some(w)
+        }
+        (None, None) if kind == RodKind::Rod => d::api_rod_weight(dia.si).map(|w| {
+            let v = Val {
+                si: w,
+                line: Some(rl),
+                field: f("weight_per_length"),
+                text: format!("the API RP 11L weight {:.3} lb/ft", w / (POUND / FOOT)),
+            };
+            cx.record(&v.field, &v);
+            v
+        }),
+        _ => None,
+    };
+    if let Some(w) = &weight {
+        let body = std::f64::consts::PI * dia.si * dia.si / 4.0;
+        let coupling =
+            std::f64::consts::PI * (cd.si * cd.si - dia.si * dia.si).max(0.0) / 4.0 * cl.si;
+        let volume_per_length = body + coupling / rod_len.si;
+        dens = Val {
+            si: w.si / volume_per_length,
+            line: w.line,
+            field: f("density"),
+            text: format!("{} over the rod and coupling volume", w.text),
+        };
+        cx.record(&dens.field, &dens);
+    }
     let e = cx.q_or(
         &r.elastic_modulus,
         &f("elastic_modulus"),
