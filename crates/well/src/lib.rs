@@ -50,6 +50,7 @@ pub mod survey;
 pub mod trajectory;
 pub mod units;
 pub mod validate;
+pub mod validate_unit;
 
 pub use error::InputError;
 pub use model::*;

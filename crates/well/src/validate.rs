@@ -415,6 +415,7 @@ impl Checker<'_> {
             ));
         }
         self.positive(&self.val("unit.speed", u.speed, Some(Dimension::StrokeRate)))?;
+        self.unit_speed_limit(u)?;
         match &u.kind {
             UnitKind::Harmonic => Ok(()),
             UnitKind::Conventional(g) => self.conventional(g),
