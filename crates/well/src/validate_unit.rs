@@ -2,7 +2,7 @@
 //! [`crate::validate`], which calls it.
 //!
 //! Field units run at 1 to 20 strokes per minute; the fastest short-stroke units reach some
-//! 30. A speed far beyond (`1e6 spm`, a bare `6` read as 6 strokes per second) is a typing
+//! 30. A speed far beyond (`1e6 spm`, or `6 1/s` meant as 6 spm) is a typing
 //! error: the wave equation then diverges after some work, with a message that does not name
 //! the input. It is refused at once instead, naming `unit.speed` (docs/formats.md, "Limits").
 
@@ -26,11 +26,18 @@ impl Checker<'_> {
         if spm <= MAX_SPEED_SPM {
             return Ok(());
         }
+        // Written in spm, the value speaks for itself; otherwise say what it is in spm.
+        let as_spm = if speed.text.contains("spm") {
+            String::new()
+        } else {
+            let n = format!("{spm:.4}");
+            format!(" ({} spm)", n.trim_end_matches('0').trim_end_matches('.'))
+        };
         Err(self.err(
             &speed,
             format!(
-                "{} is {spm:.4} strokes per minute, above the limit of {MAX_SPEED_SPM} spm \
-                 (field units run at 1 to 20 spm); write the speed with its unit, e.g. \"6 spm\"",
+                "{}{as_spm} is above the limit of {MAX_SPEED_SPM} spm (field units run at 1 to \
+                 20 spm)",
                 speed.text
             ),
         ))
@@ -50,7 +57,7 @@ mod tests {
         w.unit.speed = 40.1 / 60.0;
         let e = w.validate().unwrap_err().to_string();
         assert!(e.contains("unit.speed"), "{e}");
-        assert!(e.contains("40.1000 strokes per minute"), "{e}");
+        assert!(e.contains("(40.1 spm) is above the limit of 40 spm"), "{e}");
         w.unit.speed = 1e6 / 60.0;
         let e = w.validate().unwrap_err().to_string();
         assert!(e.contains("above the limit of 40 spm"), "{e}");
@@ -70,6 +77,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains(&format!(":{line}: unit.speed")), "{e}");
-        assert!(e.contains("1e6 spm"), "{e}");
+        assert!(
+            e.contains("\"1e6 spm\" is above the limit of 40 spm"),
+            "{e}"
+        );
     }
 }
