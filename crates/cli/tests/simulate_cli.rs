@@ -145,6 +145,7 @@ fn a_rerun_into_the_same_folder_leaves_only_its_own_outputs() {
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n != ".rodwear-outputs")
         .collect();
     names.sort();
     let wrote: Vec<String> = String::from_utf8_lossy(&o.stdout)

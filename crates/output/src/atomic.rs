@@ -9,7 +9,9 @@
 //!   fails), are synced to disk, and the temporary file is renamed over the target.
 //! - [`OutputDir`]: the files of one command's `--out` folder, staged in a hidden folder
 //!   inside it and moved into place only by [`OutputDir::commit`]; dropped without a commit,
-//!   it leaves nothing.
+//!   it leaves nothing. The folder's record of what rodwear wrote there ([`OUTPUTS_RECORD`])
+//!   lets a rerun remove the files of the earlier run it does not write again, and nothing
+//!   else.
 //! - [`StagedDir`]: a whole folder (a batch run's), built under a staging folder and renamed
 //!   into place by [`StagedDir::commit`], replacing an older one.
 //!
@@ -18,7 +20,7 @@
 //! let tmp = tempfile::tempdir().unwrap();
 //! write_file(&tmp.path().join("table.csv"), "a,b\n1,2\n").unwrap();
 //!
-//! let mut out = OutputDir::new(&tmp.path().join("out")).unwrap();
+//! let mut out = OutputDir::new(&tmp.path().join("out"), "simulate").unwrap();
 //! out.write("summary.json", "{}").unwrap();
 //! let written = out.commit().unwrap();
 //! assert_eq!(written, vec![tmp.path().join("out/summary.json")]);
@@ -103,24 +105,33 @@ pub fn write_file_with(
 /// the staging folder is removed. The staging folder's name holds the writer's pid
 /// (`.rodwear-staging-<pid>-<random>`): a later [`OutputDir::new`] on the same folder removes
 /// the staging folders of processes that are gone (killed before they could clean up; on
-/// Linux, where `/proc/<pid>` tells), and nothing else.
+/// Linux, where `/proc/<pid>` tells) and any staging folder untouched for [`STALE_STAGING_AGE`]
+/// (whatever its name: the format without a pid, or a pid since reused), and nothing else.
+///
+/// Files of the folder: a file this command writes replaces the file of that name; a file
+/// the same command wrote there before (listed for it in [`OUTPUTS_RECORD`]) and does not
+/// write again is removed; every other file (another command's, the user's own, a file of a
+/// rodwear before the record) is left alone. The record is rewritten on every commit.
 pub struct OutputDir {
     out: PathBuf,
+    command: String,
     staging: tempfile::TempDir,
     files: Vec<String>,
 }
 
 impl OutputDir {
-    /// Prepare staging inside `out` (created if needed).
-    pub fn new(out: &Path) -> Result<Self, AtomicError> {
+    /// Prepare staging inside `out` (created if needed) for the files of `command` (a name
+    /// such as `"simulate"`: the files a commit removes are those recorded for it).
+    pub fn new(out: &Path, command: &str) -> Result<Self, AtomicError> {
         fs::create_dir_all(out).map_err(|e| AtomicError::new("create", out, e))?;
-        remove_stale_staging(out);
+        remove_stale_staging(out, std::time::SystemTime::now());
         let staging = tempfile::Builder::new()
             .prefix(&format!("{STAGING_PREFIX}{}-", std::process::id()))
             .tempdir_in(out)
             .map_err(|e| AtomicError::new("create", out, e))?;
         Ok(OutputDir {
             out: out.to_path_buf(),
+            command: command.to_string(),
             staging,
             files: Vec::new(),
         })
@@ -131,9 +142,16 @@ impl OutputDir {
         &self.out
     }
 
-    /// Stage one file (name relative to the output folder, no subfolders). Staging the same
-    /// name again replaces its contents.
+    /// Stage one file (name relative to the output folder, no subfolders, not hidden).
+    /// Staging the same name again replaces its contents.
     pub fn write(&mut self, name: &str, contents: impl AsRef<[u8]>) -> Result<(), AtomicError> {
+        if !is_plain_name(name) {
+            return Err(AtomicError::new(
+                "write",
+                &self.out.join(name),
+                io::Error::new(io::ErrorKind::InvalidInput, "not a plain file name"),
+            ));
+        }
         let staged = self.staging.path().join(name);
         // The error names the file the user asked for; the staging folder is gone by then.
         fs::write(&staged, contents)
@@ -145,8 +163,41 @@ impl OutputDir {
     }
 
     /// Move every staged file into place (each replacing an older file of that name), in the
-    /// order they were staged; returns their paths.
+    /// order they were staged, and remove the files recorded for the same command in the
+    /// folder's [`OUTPUTS_RECORD`] that it did not write this time; returns the paths written.
+    ///
+    /// The record is first widened to the old and the new files, so a commit cut short (a
+    /// kill between two renames) still lists every file of both, and the next commit removes
+    /// whichever it does not write again; it ends listing this command's new files and the
+    /// other commands' files that are still there.
     pub fn commit(self) -> Result<Vec<PathBuf>, AtomicError> {
+        let record = self.out.join(OUTPUTS_RECORD);
+        let previous = read_outputs_record(&record);
+        let mine = |c: &str| c == self.command;
+        let ours_before: Vec<String> = previous
+            .iter()
+            .filter(|(c, _)| mine(c))
+            .map(|(_, n)| n.clone())
+            .collect();
+        // Other commands' files, less those this one takes over by writing the same name.
+        let others: Vec<(String, String)> = previous
+            .iter()
+            .filter(|(c, n)| !mine(c) && !self.files.contains(n))
+            .cloned()
+            .collect();
+        let as_mine = |names: &[String]| -> Vec<(String, String)> {
+            let tag = |n: &String| (self.command.clone(), n.clone());
+            names.iter().map(tag).collect()
+        };
+        let mut widened = others.clone();
+        let stale: Vec<String> = ours_before
+            .iter()
+            .filter(|f| !self.files.contains(f))
+            .cloned()
+            .collect();
+        widened.extend(as_mine(&stale));
+        widened.extend(as_mine(&self.files));
+        write_outputs_record(&record, &widened)?;
         let mut written = Vec::with_capacity(self.files.len());
         for name in &self.files {
             let target = self.out.join(name);
@@ -154,6 +205,21 @@ impl OutputDir {
                 .map_err(|e| AtomicError::new("move into place", &target, e))?;
             written.push(target);
         }
+        for name in &stale {
+            let path = self.out.join(name);
+            // Only a plain file (not a folder or a link the user put in its place).
+            let is_file = fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
+            if is_file {
+                fs::remove_file(&path).map_err(|e| AtomicError::new("remove", &path, e))?;
+            }
+        }
+        // Other commands' files still there (a file deleted by hand is forgotten).
+        let mut after: Vec<(String, String)> = others
+            .into_iter()
+            .filter(|(_, n)| self.out.join(n).is_file())
+            .collect();
+        after.extend(as_mine(&self.files));
+        write_outputs_record(&record, &after)?;
         let staging = self.staging.path().to_path_buf();
         self.staging
             .close()
@@ -163,6 +229,54 @@ impl OutputDir {
 }
 
 const STAGING_PREFIX: &str = ".rodwear-staging-";
+
+/// The file in an output folder listing the files rodwear's commands wrote there: the header
+/// line [`OUTPUTS_RECORD_HEADER`], then one line per file, `<command><TAB><file name>`.
+pub const OUTPUTS_RECORD: &str = ".rodwear-outputs";
+
+/// The first line of [`OUTPUTS_RECORD`].
+pub const OUTPUTS_RECORD_HEADER: &str = "rodwear-outputs/1";
+
+/// A staging folder not modified for this long is removed by the next [`OutputDir::new`] on
+/// its folder, whatever its name: 24 h. A live command keeps its staging folder only while it
+/// moves its finished files into place (seconds), so a day-old one is a leftover.
+pub const STALE_STAGING_AGE: std::time::Duration = std::time::Duration::from_secs(24 * 3600);
+
+/// A name [`OutputDir`] writes: one path component, not hidden (so never the record or a
+/// staging folder), not `..`.
+fn is_plain_name(name: &str) -> bool {
+    !name.is_empty() && !name.starts_with('.') && !name.contains(['/', '\\', '\t', '\n', '\r'])
+}
+
+/// The (command, file name) pairs of an outputs record, each name once (its last line); an
+/// absent or unreadable record, one of another format, or a line whose name is not a plain
+/// file name gives nothing (nothing is removed on its word).
+fn read_outputs_record(path: &Path) -> Vec<(String, String)> {
+    let Ok(text) = fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    let mut lines = text.lines();
+    if lines.next() != Some(OUTPUTS_RECORD_HEADER) {
+        return Vec::new();
+    }
+    let mut entries: Vec<(String, String)> = Vec::new();
+    for (command, name) in lines.filter_map(|l| l.split_once('\t')) {
+        if !is_plain_name(name) {
+            continue;
+        }
+        entries.retain(|(_, n)| n != name);
+        entries.push((command.to_string(), name.to_string()));
+    }
+    entries
+}
+
+fn write_outputs_record(path: &Path, entries: &[(String, String)]) -> Result<(), AtomicError> {
+    let mut text = format!("{OUTPUTS_RECORD_HEADER}\n");
+    for (command, name) in entries {
+        text.push_str(&format!("{command}\t{name}\n"));
+    }
+    write_file(path, text)
+}
 
 /// The pid in a staging folder's name `.rodwear-staging-<pid>-<random>`, if it has that shape.
 fn staging_pid(name: &str) -> Option<u32> {
@@ -184,20 +298,33 @@ fn process_gone(pid: u32) -> bool {
         && !proc_root.join(pid.to_string()).exists()
 }
 
-/// Remove the staging folders in `out` left by dead processes (best effort: a folder that
-/// cannot be removed is left). Only real folders (not links) named as [`OutputDir`] names
-/// them are touched.
-fn remove_stale_staging(out: &Path) {
+/// Remove the staging folders in `out` left by dead processes, and those not modified for
+/// [`STALE_STAGING_AGE`] before `now` whatever their name (best effort: a folder that cannot
+/// be removed is left). Only real folders (not links) whose name starts `.rodwear-staging-`
+/// are touched.
+fn remove_stale_staging(out: &Path, now: std::time::SystemTime) {
     let Ok(entries) = fs::read_dir(out) else {
         return;
     };
     for entry in entries.flatten() {
         let name = entry.file_name();
-        let Some(pid) = name.to_str().and_then(staging_pid) else {
+        let Some(name) = name.to_str().filter(|n| n.starts_with(STAGING_PREFIX)) else {
             continue;
         };
-        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
-        if is_dir && process_gone(pid) {
+        // `DirEntry::metadata` does not follow a link.
+        let Ok(meta) = entry.metadata() else {
+            continue;
+        };
+        if !meta.is_dir() {
+            continue;
+        }
+        let dead = staging_pid(name).is_some_and(process_gone);
+        let old = meta
+            .modified()
+            .ok()
+            .and_then(|m| now.duration_since(m).ok())
+            .is_some_and(|age| age >= STALE_STAGING_AGE);
+        if dead || old {
             let _ = fs::remove_dir_all(entry.path());
         }
     }
@@ -304,7 +431,7 @@ mod tests {
         fs::create_dir_all(out.join(other[0])).unwrap();
         fs::create_dir_all(out.join(other[1])).unwrap();
         fs::write(out.join(other[2]), "x").unwrap();
-        let mut o = OutputDir::new(&out).unwrap();
+        let mut o = OutputDir::new(&out, "test").unwrap();
         o.write("summary.json", "{}").unwrap();
         o.commit().unwrap();
         let left = names(&out);
@@ -315,14 +442,171 @@ mod tests {
         for keep in [own.as_str(), other[0], other[1], other[2], "summary.json"] {
             assert!(left.iter().any(|n| n == keep), "{keep} removed: {left:?}");
         }
-        // Our own, committed staging folder is gone; nothing else appeared.
-        assert_eq!(left.len(), if cfg!(target_os = "linux") { 5 } else { 6 });
+        // Our own, committed staging folder is gone; only the record appeared.
+        assert!(left.iter().any(|n| n == OUTPUTS_RECORD), "{left:?}");
+        assert_eq!(left.len(), if cfg!(target_os = "linux") { 6 } else { 7 });
+    }
+
+    #[test]
+    fn staging_folders_a_day_old_are_removed_whatever_their_name() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path();
+        let names_made = [
+            ".rodwear-staging-abc123",                               // before the pid
+            ".rodwear-staging-",                                     // not parseable
+            &format!(".rodwear-staging-{}-xyz", std::process::id()), // alive (our own)
+        ];
+        for n in names_made {
+            fs::create_dir_all(out.join(n).join("inner")).unwrap();
+            fs::write(out.join(n).join("inner/big.csv"), "partial").unwrap();
+        }
+        fs::write(out.join(".rodwear-staging-file"), "a file, not a folder").unwrap();
+        fs::create_dir(out.join("rodwear-staging-abc")).unwrap();
+        let now = std::time::SystemTime::now();
+        // Fresh: an old-format name is no proof of a leftover, so it stays for now.
+        remove_stale_staging(out, now);
+        for n in names_made {
+            assert!(out.join(n).exists(), "{n} removed too early");
+        }
+        let a_day_on = now + STALE_STAGING_AGE + std::time::Duration::from_secs(60);
+        remove_stale_staging(out, a_day_on);
+        assert_eq!(names(out), [".rodwear-staging-file", "rodwear-staging-abc"]);
+        // An hour short of the age: kept.
+        fs::create_dir(out.join(".rodwear-staging-old")).unwrap();
+        let nearly = now + STALE_STAGING_AGE - std::time::Duration::from_secs(3600);
+        remove_stale_staging(out, nearly);
+        assert!(out.join(".rodwear-staging-old").exists());
+    }
+
+    fn commit(out: &Path, command: &str, files: &[&str], text: &str) -> Vec<PathBuf> {
+        let mut d = OutputDir::new(out, command).unwrap();
+        for f in files {
+            d.write(f, text).unwrap();
+        }
+        d.commit().unwrap()
+    }
+
+    /// The record's lines after the header, `command:file`.
+    fn record(out: &Path) -> Vec<String> {
+        let text = fs::read_to_string(out.join(OUTPUTS_RECORD)).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(OUTPUTS_RECORD_HEADER));
+        lines.map(|l| l.replace('\t', ":")).collect()
+    }
+
+    #[test]
+    fn a_rerun_removes_the_earlier_runs_files_it_does_not_write_and_nothing_else() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        fs::create_dir(&out).unwrap();
+        fs::write(out.join("notes.txt"), "mine").unwrap();
+        // Named like an output, written before: never rodwear's to remove.
+        fs::write(out.join("snapshot_9s.csv"), "mine too").unwrap();
+        let first = ["summary.json", "snapshot_1s.csv", "nodes.csv"];
+        commit(&out, "simulate", &first, "first");
+        assert_eq!(
+            record(&out),
+            [
+                "simulate:summary.json",
+                "simulate:snapshot_1s.csv",
+                "simulate:nodes.csv"
+            ]
+        );
+        let written = commit(
+            &out,
+            "simulate",
+            &["summary.json", "snapshot_2s.csv"],
+            "second",
+        );
+        assert_eq!(
+            written,
+            [out.join("summary.json"), out.join("snapshot_2s.csv")]
+        );
+        let left = [
+            OUTPUTS_RECORD,
+            "notes.txt",
+            "snapshot_2s.csv",
+            "snapshot_9s.csv",
+            "summary.json",
+        ];
+        assert_eq!(names(&out), left);
+        assert_eq!(
+            fs::read_to_string(out.join("summary.json")).unwrap(),
+            "second"
+        );
+        assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+        assert_eq!(
+            record(&out),
+            ["simulate:summary.json", "simulate:snapshot_2s.csv"]
+        );
+    }
+
+    #[test]
+    fn another_command_keeps_the_files_of_the_first_and_takes_over_a_shared_name() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        commit(&out, "longitudinal", &["cards.csv", "summary.json"], "long");
+        commit(&out, "trajectory", &["trajectory.csv"], "traj");
+        commit(&out, "simulate", &["nodes.csv", "summary.json"], "sim");
+        let left = [
+            OUTPUTS_RECORD,
+            "cards.csv",
+            "nodes.csv",
+            "summary.json",
+            "trajectory.csv",
+        ];
+        assert_eq!(names(&out), left);
+        assert_eq!(
+            record(&out),
+            [
+                "longitudinal:cards.csv",
+                "trajectory:trajectory.csv",
+                "simulate:nodes.csv",
+                "simulate:summary.json"
+            ]
+        );
+        // summary.json is simulate's now: longitudinal's rerun writes it again but a simulate
+        // rerun without it would remove it, and a longitudinal rerun leaves nodes.csv.
+        commit(&out, "longitudinal", &["cards.csv"], "long 2");
+        assert!(out.join("summary.json").exists() && out.join("nodes.csv").exists());
+        commit(&out, "simulate", &["nodes.csv"], "sim 2");
+        assert!(!out.join("summary.json").exists());
+        assert_eq!(fs::read_to_string(out.join("cards.csv")).unwrap(), "long 2");
+    }
+
+    #[test]
+    fn a_record_naming_other_places_removes_nothing_there() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        fs::create_dir(&out).unwrap();
+        fs::write(tmp.path().join("outside.csv"), "x").unwrap();
+        fs::create_dir(out.join("a_folder")).unwrap();
+        fs::write(out.join(".hidden"), "x").unwrap();
+        let listed = "t\t../outside.csv\nt\t/etc/hostname\nt\t.hidden\nt\ta_folder\nt\t\n\nt\t..\n";
+        fs::write(
+            out.join(OUTPUTS_RECORD),
+            format!("{OUTPUTS_RECORD_HEADER}\n{listed}"),
+        )
+        .unwrap();
+        commit(&out, "t", &["summary.json"], "{}");
+        assert!(tmp.path().join("outside.csv").exists());
+        assert!(out.join("a_folder").is_dir());
+        assert!(out.join(".hidden").exists());
+        // A record of another format is not trusted either.
+        fs::write(out.join("kept.csv"), "x").unwrap();
+        fs::write(out.join(OUTPUTS_RECORD), "something-else/9\nt\tkept.csv\n").unwrap();
+        commit(&out, "t", &["summary.json"], "{}");
+        assert!(out.join("kept.csv").exists());
+        assert_eq!(record(&out), ["t:summary.json"]);
+        let mut d = OutputDir::new(&out, "t").unwrap();
+        assert!(d.write("../escape.csv", "x").is_err());
+        assert!(d.write(OUTPUTS_RECORD, "x").is_err());
     }
 
     #[test]
     fn staging_names_carry_the_pid() {
         let tmp = tempfile::tempdir().unwrap();
-        let o = OutputDir::new(tmp.path()).unwrap();
+        let o = OutputDir::new(tmp.path(), "test").unwrap();
         let n = names(tmp.path());
         assert_eq!(n.len(), 1);
         assert_eq!(staging_pid(&n[0]), Some(std::process::id()));
@@ -406,7 +690,7 @@ mod tests {
         }
         let err = write_file(&ro.join("keep.csv"), "new").unwrap_err();
         assert_eq!(err.action, "create");
-        assert!(OutputDir::new(&ro).is_err());
+        assert!(OutputDir::new(&ro, "test").is_err());
         let listed = names(&ro);
         fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
         assert_eq!(listed, ["keep.csv"]);
@@ -418,7 +702,7 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("out");
         {
-            let mut d = OutputDir::new(&out).unwrap();
+            let mut d = OutputDir::new(&out, "test").unwrap();
             d.write("nodes.csv", "x").unwrap();
             d.write("summary.json", "{}").unwrap();
         }
@@ -432,7 +716,7 @@ mod tests {
         fs::create_dir(&out).unwrap();
         fs::write(out.join("nodes.csv"), "old").unwrap();
         fs::write(out.join("other.txt"), "kept").unwrap();
-        let mut d = OutputDir::new(&out).unwrap();
+        let mut d = OutputDir::new(&out, "test").unwrap();
         d.write("nodes.csv", "first").unwrap();
         d.write("nodes.csv", "new").unwrap();
         d.write("b.json", "{}").unwrap();
@@ -440,7 +724,10 @@ mod tests {
         assert_eq!(fs::read_to_string(out.join("nodes.csv")).unwrap(), "old");
         let written = d.commit().unwrap();
         assert_eq!(written, [out.join("nodes.csv"), out.join("b.json")]);
-        assert_eq!(names(&out), ["b.json", "nodes.csv", "other.txt"]);
+        assert_eq!(
+            names(&out),
+            [OUTPUTS_RECORD, "b.json", "nodes.csv", "other.txt"]
+        );
         assert_eq!(fs::read_to_string(out.join("nodes.csv")).unwrap(), "new");
     }
 

@@ -73,6 +73,7 @@ fn cli_error(e: BatchError) -> CliError {
 
 pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(Action::Merge(m)) = &args.action {
+        super::check_out_folder("--out", &m.out)?;
         let outcome = merge(&m.dirs, &m.out, m.partial).map_err(cli_error)?;
         errln!(
             "merged {} of {} runs from {} folders into {}",
@@ -98,6 +99,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(s) => Shard::parse(s).map_err(CliError::Usage)?,
         None => Shard::ALL,
     };
+    super::check_out_folder("--out", &args.out)?;
     let manifest = Manifest::load(manifest_path)?;
     let options = BatchOptions {
         jobs,

@@ -38,6 +38,7 @@ fn failed(e: LongitudinalError) -> CliError {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    super::check_out_folder("--out", &args.out)?;
     if args.cycles == Some(0) {
         return Err(CliError::Usage("--cycles must be at least 1".into()));
     }
@@ -53,7 +54,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
 
-    let mut out = OutputDir::new(&args.out)?;
+    let mut out = OutputDir::new(&args.out, "longitudinal")?;
     out.write("cards.csv", CardsTable(&cycle).to_csv())?;
     out.write("axial.csv", AxialTable(cycle.envelope()).to_csv())?;
     let summary = LongitudinalSummary::new(&well, &cycle)

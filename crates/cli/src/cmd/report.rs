@@ -99,6 +99,7 @@ fn map_error(e: ReportError) -> CliError {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    super::check_out_folder("--out", &args.out)?;
     crate::options::check_cycles(args.cycles)?;
     let model = args.model.map(TransverseModel::from);
     let guide_threshold = match &args.guide_threshold {
@@ -139,6 +140,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     w.name
                 )));
             }
+            super::check_out_folder("--out", &args.out.join(&w.name))?;
         }
     }
     let started = Instant::now();
@@ -169,7 +171,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         } else {
             args.out.clone()
         };
-        let mut out = OutputDir::new(&dir)?;
+        let mut out = OutputDir::new(&dir, "report")?;
         for (file, bytes) in &files.files {
             out.write(file, bytes)?;
         }

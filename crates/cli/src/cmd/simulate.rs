@@ -14,8 +14,8 @@
 use std::path::{Path, PathBuf};
 
 use rodwear_output::table::{
-    file_label, remove_stale_simulate_outputs, MonitorSeriesTable, NodesTable, SideLoadTable,
-    SimulateSummary, SnapshotNodesTable, Table,
+    file_label, MonitorSeriesTable, NodesTable, SideLoadTable, SimulateSummary, SnapshotNodesTable,
+    Table,
 };
 use rodwear_report::paper::{self, PaperCommand};
 use rodwear_report::plots::simulate as plots;
@@ -73,8 +73,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         &args.monitors,
         args.time_step,
     )?;
+    super::check_out_folder("--out", &args.out)?;
     if let Some(path) = &args.paper_comparison {
         crate::options::check_comparison_path(path)?;
+        if let Some(dir) = path.parent() {
+            super::check_out_folder("--paper-comparison (its folder)", dir)?;
+        }
     }
     let well = load_well(&args.well)?;
     let models = match args.model {
@@ -136,7 +140,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let comparison = (results.len() > 1).then(|| compare(&results));
 
-    let mut out = OutputDir::new(&args.out)?;
+    let mut out = OutputDir::new(&args.out, "simulate")?;
     for r in &results {
         let many = results.len() > 1;
         let sfx = many.then(|| format!("_model{}", r.model.number()));
@@ -182,7 +186,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         _ => None,
     };
     let written = out.commit()?;
-    remove_stale_simulate_outputs(&args.out, &written)?;
     for path in written {
         outln!("wrote {}", path.display());
     }

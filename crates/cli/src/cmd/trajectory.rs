@@ -52,6 +52,7 @@ pub fn sample_mds(traj: &Trajectory, spacing: f64) -> Vec<f64> {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    super::check_out_folder("--out", &args.out)?;
     let spacing = parse_quantity(&args.spacing, Dimension::Length)
         .map_err(|e| CliError::Usage(format!("--spacing: {e}")))?;
     if spacing <= 0.0 {
@@ -69,7 +70,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         )));
     }
     let mds = sample_mds(&traj, spacing);
-    let mut out = OutputDir::new(&args.out)?;
+    let mut out = OutputDir::new(&args.out, "trajectory")?;
     let table = TrajectoryTable {
         trajectory: &traj,
         mds: &mds,

@@ -22,8 +22,7 @@ pub use report::{
     ReportCouplingsTable, WearByDepthTable,
 };
 pub use simulate::{
-    colliding_labels, file_label, is_simulate_output, remove_stale_simulate_outputs,
-    MonitorSeriesTable, NodesTable, SideLoadTable, SnapshotNodesTable,
+    colliding_labels, file_label, MonitorSeriesTable, NodesTable, SideLoadTable, SnapshotNodesTable,
 };
 pub use summary::{
     contact_rule_name, LongitudinalSummary, MdRange, SimulateModelSummary, SimulateSummary,

@@ -1,7 +1,5 @@
 //! The tables of `rodwear simulate` (and the per-run tables of `rodwear batch`).
 
-use std::path::{Path, PathBuf};
-
 use rodwear_sim::{MonitorSeries, NodeStats, SideLoad, Snapshot, TransverseNode};
 
 use super::{col, Cell, Column, Table, TableDoc};
@@ -328,51 +326,6 @@ impl Table for MonitorSeriesTable<'_> {
             Cell::Int(i64::from(m.in_contact[k])),
         ]);
     }
-}
-
-/// Whether `name` is a file `rodwear simulate` writes (with any model suffix, snapshot time
-/// or monitored depth).
-pub fn is_simulate_output(name: &str) -> bool {
-    let Some((stem, ext)) = name.rsplit_once('.') else {
-        return false;
-    };
-    let stem = match stem.rsplit_once("_model") {
-        Some((s, "1" | "2" | "3")) => s,
-        _ => stem,
-    };
-    match ext {
-        "csv" => {
-            matches!(stem, "nodes" | "couplings" | "rods")
-                || (stem.starts_with("snapshot_") && stem.ends_with('s'))
-                || (stem.starts_with("monitor_") && stem.ends_with('m'))
-        }
-        "svg" => {
-            matches!(
-                stem,
-                "contact_force" | "distance" | "contact_map" | "contact_force_models"
-            ) || (stem.starts_with("snapshot_") && stem.ends_with('s'))
-                || (stem.starts_with("monitor_") && stem.ends_with('m'))
-        }
-        _ => false,
-    }
-}
-
-/// Remove the files an earlier `rodwear simulate` left in `out` that this run did not write
-/// (other models, snapshots or monitors), so that the folder holds one run's outputs and
-/// matches its summary.json. Other files in the folder are left alone.
-pub fn remove_stale_simulate_outputs(out: &Path, written: &[PathBuf]) -> std::io::Result<()> {
-    let keep: Vec<&std::ffi::OsStr> = written.iter().filter_map(|p| p.file_name()).collect();
-    for entry in std::fs::read_dir(out)? {
-        let entry = entry?;
-        let name = entry.file_name();
-        let stale = name.to_str().is_some_and(is_simulate_output)
-            && !keep.contains(&name.as_os_str())
-            && entry.file_type()?.is_file();
-        if stale {
-            std::fs::remove_file(entry.path())?;
-        }
-    }
-    Ok(())
 }
 
 /// The time or depth in a snapshot or monitor file name: `3` -> "3", `2.5` -> "2p5",
