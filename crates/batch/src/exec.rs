@@ -37,7 +37,7 @@ use rodwear_output::atomic::{remove_dir_via, write_file, AtomicError, StagedDir}
 use crate::hash::Sha256;
 use crate::manifest::{Manifest, RunSpec, Shard};
 use crate::progress::Observer;
-use crate::runner::{RunError, RunMetrics, Runner};
+use crate::runner::{RunError, RunMetrics, RunSettings, Runner};
 use crate::table::{write_tables, RunRecord, RunStatus};
 use crate::BatchError;
 
@@ -79,7 +79,8 @@ impl BatchOutcome {
 /// The marker written last into a run's folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunMarker {
-    /// `rodwear-batch-run/3` when written (see `MARKER_FORMAT`); `/2` markers are read too.
+    /// `rodwear-batch-run/4` when written (see `MARKER_FORMAT`); `/3` and `/2` markers are
+    /// read too.
     pub format: String,
     pub run: usize,
     pub run_id: String,
@@ -96,6 +97,10 @@ pub struct RunMarker {
     #[serde(deserialize_with = "marker_num")]
     pub max_side_load_n: Option<f64>,
     pub wall_time_s: f64,
+    /// What the run ran with (batch.csv's `model`, `cycles_run`, `period_s`,
+    /// `time_step_s`); absent from `/3` and `/2` markers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ran_with: Option<RunSettings>,
     /// Every other file of the folder (relative path, bytes), sorted by path.
     pub files: Vec<MarkerFile>,
 }
@@ -111,14 +116,22 @@ const MARKER: &str = "run.json";
 /// `wear.csv` and other column names; they are not reused (the fingerprint alone would match,
 /// as it covers the inputs and the version, not the file layout), so a resume across that
 /// change recomputes every run instead of leaving a folder of mixed layouts. `/3` differs from
-/// `/2` only in run.json's metrics (numbers and `null`, not text): `/2` folders are reused.
-const MARKER_FORMAT: &str = "rodwear-batch-run/3";
-const MARKER_FORMATS_READ: [&str; 2] = ["rodwear-batch-run/2", MARKER_FORMAT];
+/// `/2` only in run.json's metrics (numbers and `null`, not text), `/4` from `/3` only by
+/// `ran_with`: `/2` and `/3` folders are reused, their settings read back by
+/// [`Runner::settings_in`] (recomputed where it cannot).
+const MARKER_FORMAT: &str = "rodwear-batch-run/4";
+const MARKER_FORMATS_READ: [&str; 3] =
+    ["rodwear-batch-run/2", "rodwear-batch-run/3", MARKER_FORMAT];
 const INPUTS: &str = "inputs.txt";
 
 impl RunMarker {
-    fn metrics(&self) -> Option<RunMetrics> {
+    /// The run's figures; `settings` where the marker has none of its own (older formats).
+    fn metrics(&self, settings: impl FnOnce() -> Option<RunSettings>) -> Option<RunMetrics> {
         Some(RunMetrics {
+            settings: match self.ran_with {
+                Some(s) => s,
+                None => settings()?,
+            },
             tubing_life_years: self.tubing_life_years.unwrap_or(f64::INFINITY),
             critical_md_m: self.critical_md_m,
             peak_polished_rod_load_n: self.peak_polished_rod_load_n?,
@@ -280,7 +293,7 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
     let final_dir = dirs.runs.join(&spec.id);
     if !force {
         if let Some(marker) = complete_marker(&final_dir, &hash) {
-            if let Some(metrics) = marker.metrics() {
+            if let Some(metrics) = marker.metrics(|| runner.settings_in(&final_dir)) {
                 return RunRecord {
                     index: spec.index,
                     id: spec.id.clone(),
@@ -304,7 +317,9 @@ fn one_run<R: Runner>(runner: &R, spec: &RunSpec, dirs: &Dirs, force: bool) -> R
         };
         let wall = t_run.elapsed().as_secs_f64();
         if let Err(column) = metrics.check_finite_or_infinite() {
-            return Err(RunError::Simulation(format!("{column} is NaN")));
+            return Err(RunError::Simulation(format!(
+                "{column} is NaN (or, a period or time step, not a positive number)"
+            )));
         }
         seal(stage.path(), spec, &hash, &inputs, &metrics, wall)?;
         // Dropped on an error above, the staged folder is removed.
@@ -353,6 +368,7 @@ fn seal(
         peak_polished_rod_load_n: finite(metrics.peak_polished_rod_load_n),
         max_side_load_n: finite(metrics.max_side_load_n),
         wall_time_s: wall,
+        ran_with: Some(metrics.settings),
         files,
     };
     let json = serde_json::to_vec_pretty(&marker).map_err(|e| RunError::Output(e.to_string()))?;

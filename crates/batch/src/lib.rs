@@ -61,7 +61,7 @@ pub use exec::{run_batch, BatchOptions, BatchOutcome};
 pub use manifest::{Cycles, Manifest, Override, RunSpec, Shard, MAX_CYCLES};
 pub use merge::{merge, MergeOutcome};
 pub use progress::{summary_table, Observer, Quiet, StderrProgress};
-pub use runner::{Prepared, RunError, RunMetrics, Runner};
+pub use runner::{Prepared, RunError, RunMetrics, RunSettings, Runner};
 pub use sim_runner::SimRunner;
 pub use table::{RunRecord, RunStatus};
 

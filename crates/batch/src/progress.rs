@@ -245,6 +245,12 @@ mod tests {
             id: format!("w{index}"),
             status,
             metrics: (status != RunStatus::Failed).then_some(RunMetrics {
+                settings: crate::runner::RunSettings {
+                    model: 1,
+                    cycles_run: 2,
+                    period_s: 10.0,
+                    time_step_s: 1e-4,
+                },
                 tubing_life_years: life,
                 critical_md_m: Some(100.0),
                 peak_polished_rod_load_n: 50_000.0,

@@ -8,9 +8,26 @@ use rodwear_well::InputError;
 
 use crate::manifest::{Manifest, RunSpec};
 
+/// What a run actually ran with, whether the manifest set it or the well did: batch.csv's
+/// columns `model`, `cycles_run`, `period_s`, `time_step_s`, so that each row says how it was
+/// made. SI units.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunSettings {
+    /// Transverse model of the seed paper, 1 to 3.
+    pub model: u8,
+    /// Transverse cycles simulated (the manifest's count, or as many as `periodic` took).
+    pub cycles_run: u32,
+    /// Pumping period, s (one over the speed).
+    pub period_s: f64,
+    /// Transverse time step, s.
+    pub time_step_s: f64,
+}
+
 /// The figures of one finished run that go into batch.csv. SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunMetrics {
+    /// The options the run ran with.
+    pub settings: RunSettings,
     /// Years until the tubing wall loss reaches the allowed fraction at the critical depth;
     /// `f64::INFINITY` when nothing wears.
     pub tubing_life_years: f64,
@@ -36,8 +53,16 @@ impl RunMetrics {
         ]
     }
 
-    /// `Err(column)` for the first NaN: a run never reports NaN, it fails instead.
+    /// `Err(column)` for the first NaN (or a period or time step that is not a positive
+    /// number): a run never reports NaN, it fails instead.
     pub fn check_finite_or_infinite(&self) -> Result<(), &'static str> {
+        let s = &self.settings;
+        if !(s.period_s.is_finite() && s.period_s > 0.0) {
+            return Err("period_s");
+        }
+        if !(s.time_step_s.is_finite() && s.time_step_s > 0.0) {
+            return Err("time_step_s");
+        }
         match self
             .columns()
             .into_iter()
@@ -103,4 +128,12 @@ pub trait Runner: Sync {
         payload: Self::Payload,
         dir: &Path,
     ) -> Result<RunMetrics, RunError>;
+
+    /// The settings of a finished run folder `dir` whose run.json is of a format that did
+    /// not record them (`rodwear-batch-run/3` and `/2`), read from the runner's own files, so
+    /// the run is reused all the same; `None` (the default) recomputes it.
+    fn settings_in(&self, dir: &Path) -> Option<RunSettings> {
+        let _ = dir;
+        None
+    }
 }

@@ -27,7 +27,7 @@ use serde::Serialize;
 
 use crate::manifest::{Cycles, Manifest, RunSpec};
 use crate::overrides::apply;
-use crate::runner::{Prepared, RunError, RunMetrics, Runner};
+use crate::runner::{Prepared, RunError, RunMetrics, RunSettings, Runner};
 
 /// Runs `rodwear_sim::run` with default options (no snapshots or monitors), the manifest's
 /// cycles. `Cycles::Periodic` runs transverse cycles until the cycle repeats
@@ -174,6 +174,19 @@ impl Runner for SimRunner {
         })
     }
 
+    /// From the run's summary.json (`model`, `cycles`, `period_s`, `time_step_s`), which
+    /// every format of run folder has.
+    fn settings_in(&self, dir: &Path) -> Option<RunSettings> {
+        let text = fs::read(dir.join("summary.json")).ok()?;
+        let v: serde_json::Value = serde_json::from_slice(&text).ok()?;
+        Some(RunSettings {
+            model: u8::try_from(v.get("model")?.as_u64()?).ok()?,
+            cycles_run: u32::try_from(v.get("cycles")?.as_u64()?).ok()?,
+            period_s: v.get("period_s")?.as_f64()?,
+            time_step_s: v.get("time_step_s")?.as_f64()?,
+        })
+    }
+
     fn execute(&self, spec: &RunSpec, well: Well, dir: &Path) -> Result<RunMetrics, RunError> {
         let opts = self.options_for(spec);
         let result = rodwear_sim::run(&well, &opts, &mut |_| {})
@@ -254,6 +267,12 @@ pub fn metrics_of(r: &RunResult) -> Result<RunMetrics, RunError> {
         .chain(guides)
         .fold(0.0f64, f64::max);
     Ok(RunMetrics {
+        settings: RunSettings {
+            model: r.model.number(),
+            cycles_run: r.cycles,
+            period_s: r.period_s,
+            time_step_s: r.time_step_s,
+        },
         tubing_life_years: wear.tubing_life_years.unwrap_or(f64::INFINITY),
         critical_md_m: wear.critical.as_ref().map(|c| c.md),
         peak_polished_rod_load_n: peak,

@@ -2,7 +2,9 @@
 //!
 //! batch.csv columns (`rodwear_output::table::BATCH_COLUMNS`): `run` (1-based position in the expanded manifest), `run_id`, `well` (as
 //! written in the manifest), one column per input that differs between runs (the manifest's
-//! value as written, empty where the well's own value is used), `tubing_life_years`,
+//! value as written, empty where the well's own value is used), what the run ran with
+//! (`model`, `cycles_run`, `period_s`, `time_step_s`: the effective values, whether the
+//! manifest or the well set them), `tubing_life_years`,
 //! `critical_md_m`, `peak_polished_rod_load_n`, `max_side_load_n`, `status` (`ok`, `failed`,
 //! `skipped` = reused from an earlier invocation with unchanged inputs), `error`, and
 //! `wall_time_s` (time the simulation took when it was computed). Numbers are written with
@@ -101,12 +103,21 @@ pub fn batch_csv(manifest: &Manifest, records: &[RunRecord]) -> Result<Vec<u8>, 
             row.push(manifest.input_value(spec, c));
         }
         match &r.metrics {
-            Some(m) => row.extend(
-                m.columns()
-                    .iter()
-                    .map(|(_, v)| v.map(fmt_num).unwrap_or_default()),
-            ),
-            None => row.extend((0..4).map(|_| String::new())),
+            Some(m) => {
+                let s = &m.settings;
+                row.extend([
+                    s.model.to_string(),
+                    s.cycles_run.to_string(),
+                    fmt_num(s.period_s),
+                    fmt_num(s.time_step_s),
+                ]);
+                row.extend(
+                    m.columns()
+                        .iter()
+                        .map(|(_, v)| v.map(fmt_num).unwrap_or_default()),
+                );
+            }
+            None => row.extend((0..8).map(|_| String::new())),
         }
         row.push(r.status.as_str().into());
         row.push(r.error.clone().unwrap_or_default());
@@ -194,14 +205,23 @@ mod tests {
     #[test]
     fn the_result_columns_are_the_documented_ones() {
         let m = RunMetrics {
+            settings: crate::runner::RunSettings {
+                model: 1,
+                cycles_run: 1,
+                period_s: 10.0,
+                time_step_s: 1e-3,
+            },
             tubing_life_years: 1.0,
             critical_md_m: None,
             peak_polished_rod_load_n: 1.0,
             max_side_load_n: 1.0,
         };
         let names: Vec<&str> = m.columns().iter().map(|c| c.0).collect();
-        let documented: Vec<&str> = BATCH_COLUMNS[3..7].iter().map(|c| c.name).collect();
+        let documented: Vec<&str> = BATCH_COLUMNS[7..11].iter().map(|c| c.name).collect();
         assert_eq!(names, documented);
-        assert_eq!(BATCH_COLUMNS[9].name, TIMING_COLUMNS[0]);
+        let settings: Vec<&str> = BATCH_COLUMNS[3..7].iter().map(|c| c.name).collect();
+        assert_eq!(settings, ["model", "cycles_run", "period_s", "time_step_s"]);
+        assert_eq!(BATCH_COLUMNS[13].name, TIMING_COLUMNS[0]);
+        assert_eq!(BATCH_COLUMNS.len(), 14);
     }
 }

@@ -69,6 +69,10 @@ fn results_are_the_fake_physics_in_manifest_order() {
             "well",
             "unit.stroke",
             "unit.speed",
+            "model",
+            "cycles_run",
+            "period_s",
+            "time_step_s",
             "tubing_life_years",
             "critical_md_m",
             "peak_polished_rod_load_n",
@@ -81,9 +85,13 @@ fn results_are_the_fake_physics_in_manifest_order() {
     assert_eq!(row[0], "8");
     assert_eq!(row[1], "w-b_unit.stroke=5.0_unit.speed=8");
     assert_eq!(&row[2..5], ["w-b", "5.0", "8"]);
-    let life: f64 = row[5].parse().unwrap();
+    // What the run ran with: the fake's model and cycle, the period of 8 spm.
+    assert_eq!(&row[5..7], ["1", "1"]);
+    assert_eq!(row[7].parse::<f64>().unwrap().to_bits(), 7.5f64.to_bits());
+    assert_eq!(row[8], "0.001");
+    let life: f64 = row[9].parse().unwrap();
     assert_eq!(life.to_bits(), (100.0f64 / 40.0).to_bits());
-    assert_eq!(row[9], "ok");
+    assert_eq!(row[13], "ok");
     assert_eq!(rows[13][1], "b-slow");
     assert_eq!(
         &rows[13][3..5],
@@ -351,10 +359,10 @@ fn run_folders_of_the_old_layout_are_recomputed() {
     for run in &m.runs {
         let marker = out.join("runs").join(&run.id).join("run.json");
         let text = fs::read_to_string(&marker).unwrap();
-        assert!(text.contains("\"rodwear-batch-run/3\""), "{text}");
+        assert!(text.contains("\"rodwear-batch-run/4\""), "{text}");
         fs::write(
             &marker,
-            text.replace("\"rodwear-batch-run/3\"", "\"rodwear-batch-run/1\""),
+            text.replace("\"rodwear-batch-run/4\"", "\"rodwear-batch-run/1\""),
         )
         .unwrap();
     }

@@ -1,5 +1,6 @@
-//! Issue 11: run.json writes an infinite life as `null` (as summary.json), format `/2` markers
-//! (text metrics) are still reused; manifest `cycles` is bounded; a merge into one of its own
+//! Issue 11: run.json writes an infinite life as `null` (as summary.json), format `/2` and
+//! `/3` markers (text metrics, no settings) are still reused where the runner can read the
+//! settings back; manifest `cycles` is bounded; a merge into one of its own
 //! input shards is refused.
 #![allow(clippy::unwrap_used)]
 
@@ -47,7 +48,7 @@ fn run_json_writes_an_infinite_life_as_null_and_reads_format_2_markers() {
     let o = run_batch(&m, &FakeRunner::new(0), &out, &opts(), &Quiet).unwrap();
     assert!(o.records.iter().all(|r| r.status == RunStatus::Ok));
     let idle = marker(&out, "idle");
-    assert_eq!(idle["format"], "rodwear-batch-run/3");
+    assert_eq!(idle["format"], "rodwear-batch-run/4");
     assert!(idle["tubing_life_years"].is_null(), "{idle}");
     let worn = marker(&out, "worn");
     assert_eq!(worn["tubing_life_years"].as_f64(), Some(100.0 / 24.0));
@@ -56,10 +57,13 @@ fn run_json_writes_an_infinite_life_as_null_and_reads_format_2_markers() {
         assert!(!v.to_string().contains("\"inf\""), "{v}");
     }
 
-    // A marker of format /2 (metrics as text, "inf" for an infinite life) is reused, not
-    // recomputed; an empty text is read as no value.
+    // A marker of format /2 (metrics as text, "inf" for an infinite life, no `ran_with`) is
+    // reused, not recomputed, its settings read back by the runner; an empty text is read as
+    // no value.
     for (id, life, md) in [("idle", "inf", "400"), ("worn", "4.166666666666667", "500")] {
         let mut v = marker(&out, id);
+        assert!(v["ran_with"].is_object(), "{v}");
+        v.as_object_mut().unwrap().remove("ran_with");
         v["format"] = "rodwear-batch-run/2".into();
         v["tubing_life_years"] = life.into();
         v["critical_md_m"] = md.into();
@@ -133,4 +137,50 @@ fn merge_into_one_of_its_own_shards_is_refused_and_leaves_it_untouched() {
     }
     assert_eq!(fs::read(dirs[0].join("batch.csv")).unwrap(), before);
     merge(&dirs, &t.path().join("merged"), false).unwrap();
+}
+
+/// A `/3` marker has no `ran_with`: the run is reused where the runner reads its settings
+/// back from the folder, recomputed where it cannot, and batch.csv has the settings of every
+/// run either way.
+#[test]
+fn a_format_3_marker_without_settings_is_reused_or_recomputed_never_left_blank() {
+    let t = tempfile::tempdir().unwrap();
+    let m = two_runs(t.path());
+    let out = t.path().join("out");
+    let first = run_batch(&m, &FakeRunner::new(0), &out, &opts(), &Quiet).unwrap();
+    for id in ["worn", "idle"] {
+        let mut v = marker(&out, id);
+        v.as_object_mut().unwrap().remove("ran_with");
+        v["format"] = "rodwear-batch-run/3".into();
+        let dir = out.join("runs").join(id);
+        if id == "idle" {
+            // Nothing to read the settings back from: this run must be recomputed.
+            fs::remove_file(dir.join("settings.json")).unwrap();
+            let files = v["files"].as_array_mut().unwrap();
+            files.retain(|f| f["path"] != "settings.json");
+        }
+        fs::write(dir.join("run.json"), serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+    }
+    let runner = FakeRunner::new(0);
+    let again = run_batch(&m, &runner, &out, &opts(), &Quiet).unwrap();
+    assert_eq!(runner.executed(), 1);
+    assert_eq!(again.records[0].status, RunStatus::Skipped);
+    assert_eq!(again.records[1].status, RunStatus::Ok);
+    for (a, b) in again.records.iter().zip(&first.records) {
+        assert_eq!(a.metrics, b.metrics);
+    }
+    // The recomputed run's marker is of today's format, with its settings.
+    let idle = marker(&out, "idle");
+    assert_eq!(idle["format"], "rodwear-batch-run/4");
+    assert_eq!(idle["ran_with"]["model"], 1);
+    let csv = fs::read_to_string(out.join("batch.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells[col("model")], "1", "{line}");
+        assert_eq!(cells[col("cycles_run")], "1", "{line}");
+        assert_eq!(cells[col("period_s")], "10", "{line}");
+    }
 }

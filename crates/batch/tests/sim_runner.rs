@@ -196,3 +196,20 @@ fn overrides_past_the_limits_are_refused_at_once_naming_the_override() {
         assert!(e.message.starts_with(words), "{e}");
     }
 }
+
+/// A run folder of an older marker format (no `ran_with` in run.json) gives its settings
+/// back from its summary.json: what the run ran with, the model of the override included.
+#[test]
+fn the_settings_of_a_run_folder_are_read_back_from_its_summary() {
+    let m = manifest("[[run]]\nwell = \".\"\n\"transverse.model\" = 2\n");
+    let r = SimRunner::new();
+    let p = r.prepare(&m.runs[0]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let metrics = r.execute(&m.runs[0], p.payload, dir.path()).unwrap();
+    assert_eq!(metrics.settings.model, 2);
+    assert_eq!(metrics.settings.cycles_run, 1);
+    assert!(metrics.settings.time_step_s > 0.0 && metrics.settings.period_s > 0.0);
+    assert_eq!(r.settings_in(dir.path()), Some(metrics.settings));
+    std::fs::write(dir.path().join("summary.json"), "{\"model\": 2}").unwrap();
+    assert_eq!(r.settings_in(dir.path()), None);
+}

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use rodwear_batch::overrides::apply;
-use rodwear_batch::{Prepared, RunError, RunMetrics, RunSpec, Runner};
+use rodwear_batch::{Prepared, RunError, RunMetrics, RunSettings, RunSpec, Runner};
 use rodwear_well::InputError;
 
 pub struct FakeRunner {
@@ -40,6 +40,13 @@ fn well_file(p: &Path) -> PathBuf {
 /// Expected metrics of the fake physics for a stroke `s` (m), speed `n` (spm), depth `d` (m).
 pub fn expected(s: f64, n: f64, d: f64) -> RunMetrics {
     RunMetrics {
+        // The fake's "simulation": model 1, one cycle, the period of `n` spm.
+        settings: RunSettings {
+            model: 1,
+            cycles_run: 1,
+            period_s: 60.0 / n,
+            time_step_s: 1e-3,
+        },
         tubing_life_years: 100.0 / (s * n),
         critical_md_m: Some(d / 2.0),
         peak_polished_rod_load_n: 1000.0 * d + 10.0 * s * n * n,
@@ -108,7 +115,17 @@ impl Runner for FakeRunner {
         std::fs::create_dir_all(dir.join("plots")).map_err(|e| RunError::Output(e.to_string()))?;
         std::fs::write(dir.join("plots/card.svg"), "<svg/>")
             .map_err(|e| RunError::Output(e.to_string()))?;
+        // As the real runner's summary.json: the settings, for markers that lack them.
+        let settings =
+            serde_json::to_vec(&m.settings).map_err(|e| RunError::Output(e.to_string()))?;
+        std::fs::write(dir.join("settings.json"), settings)
+            .map_err(|e| RunError::Output(e.to_string()))?;
         Ok(m)
+    }
+
+    fn settings_in(&self, dir: &Path) -> Option<RunSettings> {
+        let text = std::fs::read(dir.join("settings.json")).ok()?;
+        serde_json::from_slice(&text).ok()
     }
 }
 

@@ -251,16 +251,22 @@ pub const DIMENSIONLESS: &[&str] = &[
     "run",
     "run_id",
     "well",
+    "model",
+    "cycles_run",
     "status",
     "error",
 ];
 
 /// The columns of `batch.csv` that every batch has (the manifest's varying inputs, named as
-/// in the manifest, come between `well` and `tubing_life_years`).
+/// in the manifest, come between `well` and `model`).
 pub const BATCH_COLUMNS: &[Column] = &[
     col("run", "", "Position of the run in the expanded manifest, from 1."),
     col("run_id", "", "The run's id: the manifest's, or one made from the well and the overrides."),
     col("well", "", "The well folder as written in the manifest."),
+    col("model", "", "Transverse model (1, 2 or 3) the run ran with: the manifest's override or the well's `transverse.model`; empty for a failed run, as are the columns after it up to `status`."),
+    col("cycles_run", "", "Transverse cycles the run simulated: the manifest's `cycles`, or as many as `periodic` took."),
+    col("period_s", "s", "Pumping period the run ran with (one over `unit.speed`, after overrides)."),
+    col("time_step_s", "s", "Transverse time step the run ran with (`transverse.time_step`, or from the RK4 stability limit)."),
     col("tubing_life_years", "years", "Tubing wear life: years until the deepest groove reaches the allowed wall loss; `inf` when nothing wears."),
     col("critical_md_m", "m", "Measured depth of the tubing bin that wears through first; empty when nothing wears."),
     col("peak_polished_rod_load_n", "N", "Largest polished-rod load over the simulated cycle."),
