@@ -64,6 +64,7 @@
 pub mod cycle;
 pub mod error;
 pub mod geometry;
+pub mod goodman;
 pub mod motion;
 pub mod pump;
 pub mod rod;
@@ -75,6 +76,7 @@ pub use cycle::{
 };
 pub use error::LongitudinalError;
 pub use geometry::{AxialGeometryTable, LocalGeometry};
+pub use goodman::{modified_goodman, taper_stresses, TaperStress};
 pub use motion::{polished_rod_motion, PolishedRodMotion};
 pub use pump::{PumpParams, PumpState};
 pub use rod::RodGrid;

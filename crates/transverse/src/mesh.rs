@@ -480,6 +480,7 @@ mod tests {
             coupling_length: 0.1,
             density: 7800.0,
             elastic_modulus: 210e9,
+            grade: rodwear_well::RodGrade::D,
         }
     }
 

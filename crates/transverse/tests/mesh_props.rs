@@ -18,6 +18,7 @@ fn taper(length: f64, rod_length: f64, d: f64) -> RodTaper {
         coupling_length: 0.1,
         density: 7800.0,
         elastic_modulus: 210e9,
+        grade: rodwear_well::RodGrade::D,
     }
 }
 

@@ -3,7 +3,7 @@
 //! A key may be left out of well.toml only where a default is listed here; the geometry a user
 //! always knows (tubing, rod diameters and lengths, plunger size, stroke and speed) has none.
 
-use crate::model::{ContactForceRule, TransverseModel};
+use crate::model::{ContactForceRule, RodGrade, TransverseModel};
 
 use crate::units::{FOOT, INCH, LBF, POUND, PSI};
 
@@ -61,6 +61,11 @@ pub const PUMP_FRICTION: f64 = 500.0;
 /// Pump intake pressure: 1 MPa (about 145 psi), a typical intake pressure of a pumped-off
 /// well with a fluid level some 100 m above the pump.
 pub const PUMP_INTAKE_PRESSURE: f64 = 1.0e6;
+
+/// Rod grade: D (API Spec 11B, T = 115 ksi), the common grade of rods in deviated wells.
+pub const ROD_GRADE: RodGrade = RodGrade::D;
+/// API RP 11BR service factor: 1.0 (non-corrosive service).
+pub const SERVICE_FACTOR: f64 = 1.0;
 
 /// Fluid density: 1000 kg/m3 (specific gravity 1, the reference of API RP 11L).
 pub const FLUID_DENSITY: f64 = 1000.0;

@@ -149,6 +149,7 @@ pub fn j_shaped() -> Well {
             coupling_length: 0.1,
             density: 7800.0,
             elastic_modulus: 210e9,
+            grade: crate::model::RodGrade::D,
         }],
         guides: vec![],
         pump: Pump {
@@ -160,6 +161,7 @@ pub fn j_shaped() -> Well {
         fluid: Fluid {
             density: 900.0,
             damping: 0.05,
+            service_factor: 1.0,
         },
         unit: PumpingUnit {
             kind: UnitKind::Harmonic,

@@ -47,6 +47,60 @@ pub struct Tubing {
     pub wellhead_pressure: f64,
 }
 
+/// Rod grade: its minimum tensile strength T for the API RP 11BR modified Goodman diagram.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RodGrade {
+    /// API Spec 11B grade C: T = 90 ksi.
+    C,
+    /// API Spec 11B grade K: T = 85 ksi.
+    K,
+    /// API Spec 11B grade D: T = 115 ksi (the default: the common grade of deviated wells).
+    D,
+    /// API Spec 11B grade KD: T = 115 ksi.
+    Kd,
+    /// Non-API high-strength rods: T = 140 ksi, the usual minimum of such grades (the modified
+    /// Goodman diagram is an extrapolation for them; manufacturers give their own).
+    HighStrength,
+}
+
+impl RodGrade {
+    /// All grades with their well.toml names.
+    pub const ALL: [(RodGrade, &'static str); 5] = [
+        (RodGrade::C, "C"),
+        (RodGrade::K, "K"),
+        (RodGrade::D, "D"),
+        (RodGrade::Kd, "KD"),
+        (RodGrade::HighStrength, "high_strength"),
+    ];
+
+    /// Minimum tensile strength T, Pa.
+    pub fn min_tensile_strength(self) -> f64 {
+        let ksi = 1e3 * crate::units::PSI;
+        match self {
+            RodGrade::C => 90.0 * ksi,
+            RodGrade::K => 85.0 * ksi,
+            RodGrade::D | RodGrade::Kd => 115.0 * ksi,
+            RodGrade::HighStrength => 140.0 * ksi,
+        }
+    }
+
+    /// The well.toml name.
+    pub fn name(self) -> &'static str {
+        match self {
+            RodGrade::C => "C",
+            RodGrade::K => "K",
+            RodGrade::D => "D",
+            RodGrade::Kd => "KD",
+            RodGrade::HighStrength => "high_strength",
+        }
+    }
+
+    /// The grade of a well.toml name.
+    pub fn from_name(name: &str) -> Option<RodGrade> {
+        Self::ALL.iter().find(|(_, n)| *n == name).map(|(g, _)| *g)
+    }
+}
+
 /// Kind of a taper: ordinary sucker rods, or sinker bars at the bottom.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RodKind {
@@ -72,6 +126,8 @@ pub struct RodTaper {
     pub density: f64,
     /// Young's modulus, Pa.
     pub elastic_modulus: f64,
+    /// Rod grade (Goodman diagram). Default D.
+    pub grade: RodGrade,
 }
 
 impl RodTaper {
@@ -129,6 +185,9 @@ pub struct Fluid {
     /// fundamental fixed-free mode. The longitudinal model applies a force c m u_t per metre
     /// with c = pi D / tau, tau = sum(L_i / a_i) the one-way wave travel time. Default 0.05.
     pub damping: f64,
+    /// API RP 11BR service factor SF of the modified Goodman diagram (1.0 non-corrosive; lower
+    /// in salt water or H2S). Default 1.0.
+    pub service_factor: f64,
 }
 
 /// API 11E geometry of a conventional crank-balanced unit (all lengths m).

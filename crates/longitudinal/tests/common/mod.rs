@@ -21,6 +21,7 @@ pub fn plain_rod(length: f64) -> RodTaper {
         coupling_length: 0.0,
         density: 7800.0,
         elastic_modulus: 210e9,
+        grade: rodwear_well::RodGrade::D,
     }
 }
 

@@ -26,7 +26,7 @@ pub use simulate::{
 };
 pub use summary::{
     contact_rule_name, LongitudinalSummary, MdRange, SimulateModelSummary, SimulateSummary,
-    WearSummary,
+    TaperStressRow, WearSummary,
 };
 pub use trajectory::{StationsTable, TrajectoryTable};
 

@@ -159,7 +159,52 @@ pub struct LongitudinalSummary<'a> {
     pub effective_compression: Option<MdRange>,
     /// Where the true force goes below zero (null: never).
     pub true_compression: Option<MdRange>,
+    /// Stress at the top of each taper and its API RP 11BR modified Goodman loading.
+    pub taper_stress: Vec<TaperStressRow>,
     pub notes: &'static str,
+}
+
+/// One taper's stresses over the periodic cycle (summary.json `taper_stress`).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TaperStressRow {
+    /// 0 at the top.
+    pub taper: usize,
+    /// Distance of the taper's top along the string from the polished rod, m.
+    pub top_x_m: f64,
+    pub diameter_in: f64,
+    pub grade: &'static str,
+    /// Minimum tensile strength T of the grade, MPa.
+    pub tensile_strength_mpa: f64,
+    pub service_factor: f64,
+    pub max_stress_mpa: f64,
+    pub min_stress_mpa: f64,
+    /// Allowable stress S_A = (T/4 + 0.5625 sigma_min) SF, MPa.
+    pub allowable_stress_mpa: f64,
+    /// (sigma_max - sigma_min) / (S_A - sigma_min), percent; null when S_A <= sigma_min
+    /// (overloaded at any range).
+    pub goodman_loading_percent: Option<f64>,
+}
+
+impl TaperStressRow {
+    /// The rows of every taper of `well` over the cycle.
+    pub fn of(well: &Well, c: &PeriodicCycle) -> Vec<TaperStressRow> {
+        rodwear_longitudinal::taper_stresses(well, c)
+            .into_iter()
+            .map(|t| TaperStressRow {
+                taper: t.taper,
+                top_x_m: t.top_x_m,
+                diameter_in: t.diameter_m / rodwear_well::units::INCH,
+                grade: t.grade.name(),
+                tensile_strength_mpa: t.grade.min_tensile_strength() / 1e6,
+                service_factor: well.fluid.service_factor,
+                max_stress_mpa: t.max_stress_pa / 1e6,
+                min_stress_mpa: t.min_stress_pa / 1e6,
+                allowable_stress_mpa: t.allowable_stress_pa / 1e6,
+                goodman_loading_percent: Some(100.0 * t.goodman_loading)
+                    .filter(|v| v.is_finite()),
+            })
+            .collect()
+    }
 }
 
 impl<'a> LongitudinalSummary<'a> {
@@ -191,6 +236,7 @@ impl<'a> LongitudinalSummary<'a> {
             energy: c.energy,
             effective_compression: range(env.compression_range(true)),
             true_compression: range(env.compression_range(false)),
+            taper_stress: TaperStressRow::of(well, c),
             notes: "Loads in N, tension positive. Polished-rod load is a true force; pump load and the effective columns are effective forces (true + fluid pressure x rod area), which govern buckling and side load. md_m of axial.csv is the MD of each rod node at the bottom of the stroke (eq. 16 with u_s = S).",
         }
     }

@@ -14,6 +14,7 @@ use crate::InputError;
 pub(super) struct RawFluid {
     density: Option<Q>,
     damping: Option<Spanned<f64>>,
+    service_factor: Option<Spanned<f64>>,
 }
 
 pub(super) fn parse(
@@ -24,6 +25,7 @@ pub(super) fn parse(
     let no_fluid = RawFluid {
         density: None,
         damping: None,
+        service_factor: None,
     };
     let rf = raw.unwrap_or(&no_fluid);
     let fl = 1;
@@ -35,9 +37,25 @@ pub(super) fn parse(
         fl,
     )?;
     let fdamp = cx.num_or(&rf.damping, "fluid.damping", d::FLUID_DAMPING, fl)?;
+    let sf = cx.num_or(
+        &rf.service_factor,
+        "fluid.service_factor",
+        d::SERVICE_FACTOR,
+        fl,
+    )?;
+    if !(sf.si > 0.0 && sf.si <= 1.0) {
+        return Err(cx.err_at(
+            &sf,
+            format!(
+                "{} must be greater than 0 and at most 1 (1.0 non-corrosive, lower in corrosive service)",
+                sf.text
+            ),
+        ));
+    }
     let fluid = Fluid {
         density: fd.si,
         damping: fdamp.si,
+        service_factor: sf.si,
     };
     cx.checker().fluid(&fluid, rods)?;
     Ok(fluid)

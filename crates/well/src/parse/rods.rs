@@ -5,7 +5,7 @@ use toml::Spanned;
 
 use super::ctx::{Ctx, Q};
 use crate::defaults as d;
-use crate::model::{RodKind, RodTaper, Tubing};
+use crate::model::{RodGrade, RodKind, RodTaper, Tubing};
 use crate::units::{Dimension, FOOT, POUND};
 use crate::validate::Val;
 use crate::{InputError, Survey};
@@ -23,6 +23,7 @@ pub(super) struct RawRod {
     density: Option<Q>,
     weight_per_length: Option<Q>,
     elastic_modulus: Option<Q>,
+    grade: Option<Spanned<String>>,
 }
 
 /// All tapers, each checked against the tubing, and the string against the survey.
@@ -220,6 +221,24 @@ fn parse_taper(
         d::STEEL_ELASTIC_MODULUS,
         rl,
     )?;
+    let grade = match &r.grade {
+        None => d::ROD_GRADE,
+        Some(g) => RodGrade::from_name(g.get_ref()).ok_or_else(|| {
+            let names: Vec<String> = RodGrade::ALL
+                .iter()
+                .map(|(_, n)| format!("\"{n}\""))
+                .collect();
+            cx.err(
+                &g.span(),
+                &f("grade"),
+                format!(
+                    "\"{}\" is not a rod grade (use {})",
+                    g.get_ref(),
+                    names.join(", ")
+                ),
+            )
+        })?,
+    };
     let taper = RodTaper {
         kind,
         diameter: dia.si,
@@ -229,6 +248,7 @@ fn parse_taper(
         coupling_length: cl.si,
         density: dens.si,
         elastic_modulus: e.si,
+        grade,
     };
     check.rod(ix, &taper, tubing)?;
     Ok(taper)
