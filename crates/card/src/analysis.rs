@@ -136,27 +136,49 @@ pub fn analyse_pump_card(
             .collect(),
     )?;
     let fo = p_up - p_down;
-    // First crossing below a level on the downstroke (linear between samples).
-    let crossing = |level: f64| -> f64 {
-        for w in down.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            if load[a] >= level && load[b] < level {
-                let f = (load[a] - level) / (load[a] - load[b]);
-                return position[a] + f * (position[b] - position[a]);
-            }
-        }
-        if load[down[0]] < level {
-            position[imax]
-        } else {
-            ymin
-        }
+    // The opening: the first downstroke step whose load falls through P_down + F_o / 2.
+    let lerp = |a: usize, b: usize, level: f64| {
+        let f = (load[a] - level) / (load[a] - load[b]);
+        position[a] + f * (position[b] - position[a])
     };
-    let y_open = crossing(p_down + 0.5 * fo);
-    let y90 = crossing(p_down + 0.9 * fo);
-    let y10 = crossing(p_down + 0.1 * fo);
+    let half = p_down + 0.5 * fo;
+    let j_open = down
+        .windows(2)
+        .position(|w| load[w[0]] >= half && load[w[1]] < half);
+    let (y_open, drop) = match j_open {
+        Some(j) => {
+            let y_open = lerp(down[j], down[j + 1], half);
+            // The fall around it: back to the last sample still above 90 %, on to the
+            // first below 10 % (local to the opening, so a transient earlier in the
+            // downstroke does not count).
+            let l90 = p_down + 0.9 * fo;
+            let l10 = p_down + 0.1 * fo;
+            let mut a = j;
+            while a > 0 && load[down[a]] < l90 {
+                a -= 1;
+            }
+            let y90 = if load[down[a]] >= l90 && a < j {
+                lerp(down[a], down[a + 1], l90)
+            } else {
+                position[down[a]]
+            };
+            let mut b = j + 1;
+            while b + 1 < down.len() && load[down[b]] > l10 {
+                b += 1;
+            }
+            let y10 = if b > 0 && load[down[b]] <= l10 && load[down[b - 1]] > l10 {
+                lerp(down[b - 1], down[b], l10)
+            } else {
+                position[down[b]]
+            };
+            (y_open, (y90 - y10).abs())
+        }
+        // No opening on the downstroke: the load stays up (or is down from the start).
+        None if load[down[0]] < half => (position[imax], 0.0),
+        None => (ymin, 0.0),
+    };
     let net = (y_open - ymin).clamp(0.0, gross);
     let fillage = net / gross;
-    let drop = (y90 - y10).abs();
     let condition = if fillage >= INCOMPLETE_FILLAGE {
         PumpCondition::Full
     } else if drop < SHARP_DROP * gross {

@@ -143,6 +143,13 @@ pub struct DownholeCard {
     pub pump_load: Vec<f64>,
     /// Most side-load iterations any node and instant needed.
     pub friction_iterations: usize,
+    /// The solver form of the effective force (wellhead pressure kept above the wellhead,
+    /// continuous there), node-major, N: what [`Self::force_at`] interpolates.
+    solver_force: Vec<f64>,
+    /// Rod area at each node (of the segment below; the last segment's at the bottom), m2.
+    node_area: Vec<f64>,
+    stroke: f64,
+    wellhead_pressure: f64,
 }
 
 impl DownholeCard {
@@ -157,6 +164,9 @@ impl DownholeCard {
     }
 
     /// Effective force at rod coordinate x and time t (linear in both, periodic in t), N.
+    /// Interpolates the solver form, which is continuous at the wellhead, and takes the
+    /// wellhead pressure off where the point is above the wellhead (in air the effective
+    /// force is the true force): the physical effective force jumps by `p_wh A` there.
     pub fn force_at(&self, x: f64, t: f64) -> f64 {
         let nt = self.times.len();
         let dt = self.period / nt as f64;
@@ -167,8 +177,14 @@ impl DownholeCard {
         let nx = self.x.len();
         let k = self.x.partition_point(|&xi| xi <= x).clamp(1, nx - 1);
         let g = ((x - self.x[k - 1]) / (self.x[k] - self.x[k - 1])).clamp(0.0, 1.0);
-        let at = |i: usize| (1.0 - f) * self.force(i, n0) + f * self.force(i, n1);
-        (1.0 - g) * at(k - 1) + g * at(k)
+        let at = |v: &[f64], i: usize| (1.0 - f) * v[i * nt + n0] + f * v[i * nt + n1];
+        let dev = (1.0 - g) * at(&self.solver_force, k - 1) + g * at(&self.solver_force, k);
+        let u = (1.0 - g) * at(&self.displacement, k - 1) + g * at(&self.displacement, k);
+        if x - self.stroke + u < 0.0 {
+            dev - self.wellhead_pressure * self.node_area[k - 1]
+        } else {
+            dev
+        }
     }
 
     /// Pump load at time t (linear, periodic), N.
@@ -357,6 +373,7 @@ impl Diagnostic {
         let times: Vec<f64> = (0..nt).map(|n| n as f64 * dt).collect();
         let mut disp = vec![0.0; nx * nt];
         let mut eff = vec![0.0; nx * nt];
+        let mut solver_force = vec![0.0; nx * nt];
         let mut prl = vec![0.0; nt];
         for n in 0..nt {
             disp[n] = spline_u.eval(times[n]).0;
@@ -471,6 +488,13 @@ impl Diagnostic {
                     });
                 }
                 below[n] = f_below;
+                solver_force[row + n] = if i == 0 {
+                    f_above
+                } else if i == last {
+                    f_below
+                } else {
+                    0.5 * (f_above + f_below)
+                };
             }
             // Physical effective force at the node, and the next node's displacement.
             match seg {
@@ -532,6 +556,12 @@ impl Diagnostic {
             pump_position,
             pump_load,
             friction_iterations: max_iterations,
+            solver_force,
+            node_area: (0..nx)
+                .map(|i| self.tapers[seg_taper[i.min(nx - 2)]].area)
+                .collect(),
+            stroke,
+            wellhead_pressure: self.wellhead_pressure,
         })
     }
 }
