@@ -110,7 +110,7 @@ pub fn analyse_pump_card(
     }
     let ymin = position[imin];
     let gross = position[imax] - ymin;
-    if !(gross > 0.0) {
+    if gross.is_nan() || gross <= 0.0 {
         return None;
     }
     let frac = |k: usize| (position[k] - ymin) / gross;

@@ -537,10 +537,8 @@ impl Diagnostic {
                     std::mem::swap(&mut above, &mut below);
                 }
                 None => {
-                    for n in 0..nt {
-                        pump_load[n] = below[n];
-                        eff[row + n] = below[n];
-                    }
+                    pump_load.copy_from_slice(&below);
+                    eff[row..row + nt].copy_from_slice(&below);
                 }
             }
         }

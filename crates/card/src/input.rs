@@ -303,7 +303,7 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
     }
     let (pmin, pmax) = range(&pos);
     let stroke = pmax - pmin;
-    if !(stroke > 0.0) {
+    if stroke.is_nan() || stroke <= 0.0 {
         return Err(err(path, last_line, &pname, "the position never changes"));
     }
     let closure = (pos[n - 1] - pos[0]).abs();
@@ -322,7 +322,7 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
         ));
     }
     let rel = (stroke - unit.stroke).abs() / unit.stroke;
-    if !(rel <= STROKE_TOLERANCE) {
+    if rel.is_nan() || rel > STROKE_TOLERANCE {
         let imax = pos
             .iter()
             .position(|&p| p >= pmax)
@@ -354,7 +354,7 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
             span * n as f64 / (n - 1) as f64
         };
         let relp = (period - unit_period).abs() / unit_period;
-        if !(relp <= PERIOD_TOLERANCE) {
+        if relp.is_nan() || relp > PERIOD_TOLERANCE {
             return Err(err(
                 path,
                 last_line,

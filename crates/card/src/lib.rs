@@ -32,7 +32,7 @@ pub use diagnostic::{Diagnostic, DiagnosticOptions, DownholeCard, TaperPropertie
 pub use error::CardError;
 pub use input::{
     card_warnings, parse_card, read_card, string_weights, CardWarning, PositionFrom, StringWeights,
-    SurfaceCard, TimePlacement,
+    SurfaceCard, TimePlacement, MIN_SAMPLES,
 };
 
 use rodwear_well::units::GRAVITY;
