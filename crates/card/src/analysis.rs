@@ -199,3 +199,86 @@ pub fn analyse_pump_card(
         condition,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PUMP: PumpData = PumpData {
+        discharge_pressure: 12e6,
+        plunger_area: 1e-3,
+        plunger_friction: 500.0,
+    };
+
+    /// An ideal pump card of stroke 2 m, n samples, harmonic plunger motion (upstroke first),
+    /// load 10 kN + friction on the upstroke, -friction on the downstroke once the plunger
+    /// has travelled `gap` m down, the fall spread over `fall` m.
+    fn card(gap: f64, fall: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = 400;
+        let (mut y, mut p) = (Vec::new(), Vec::new());
+        for k in 0..n {
+            let ph = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let pos = 1.0 - ph.cos();
+            let up = ph < std::f64::consts::PI;
+            let load = if up {
+                10_500.0
+            } else {
+                let travelled = 2.0 - pos;
+                let f = ((travelled - gap) / fall.max(1e-9)).clamp(0.0, 1.0);
+                10_500.0 - f * 11_000.0
+            };
+            y.push(pos);
+            p.push(load);
+        }
+        (y, p)
+    }
+
+    #[test]
+    fn full_pump() {
+        let (y, p) = card(0.0, 0.01);
+        let a = analyse_pump_card(&y, &p, &PUMP).unwrap();
+        assert!((a.gross_stroke_m - 2.0).abs() < 1e-9);
+        assert!((a.fluid_load_n - 11_000.0).abs() < 1.0);
+        assert!(a.fillage > 0.99);
+        assert_eq!(a.condition, PumpCondition::Full);
+        // p_i = p_d - (F_o - 2 F_pf) / A_p = 12 MPa - 10 kN / 1e-3 m2 = 2 MPa.
+        assert!((a.intake_pressure_pa - 2e6).abs() < 2e3);
+    }
+
+    #[test]
+    fn fluid_pound_and_gas_interference() {
+        // 0.6 m of the 2 m downstroke in gas, a sharp fall: fillage 0.7 (fall midpoint).
+        let (y, p) = card(0.6, 0.02);
+        let a = analyse_pump_card(&y, &p, &PUMP).unwrap();
+        assert!(
+            (a.fillage - (2.0 - 0.61) / 2.0).abs() < 0.01,
+            "{}",
+            a.fillage
+        );
+        assert_eq!(a.condition, PumpCondition::FluidPound);
+        // The same gap with the load falling over 0.5 m: gas interference.
+        let (y, p) = card(0.4, 0.5);
+        let a = analyse_pump_card(&y, &p, &PUMP).unwrap();
+        assert!(
+            (a.fillage - (2.0 - 0.65) / 2.0).abs() < 0.01,
+            "{}",
+            a.fillage
+        );
+        assert!(
+            (a.load_drop_travel_m - 0.4).abs() < 0.02,
+            "{}",
+            a.load_drop_travel_m
+        );
+        assert_eq!(a.condition, PumpCondition::GasInterference);
+    }
+
+    #[test]
+    fn offset_does_not_change_intake_pressure() {
+        let (y, p) = card(0.0, 0.01);
+        let shifted: Vec<f64> = p.iter().map(|v| v + 3_000.0).collect();
+        let a = analyse_pump_card(&y, &p, &PUMP).unwrap();
+        let b = analyse_pump_card(&y, &shifted, &PUMP).unwrap();
+        assert!((a.intake_pressure_pa - b.intake_pressure_pa).abs() < 1e-6);
+        assert!((b.upstroke_load_n - a.upstroke_load_n - 3_000.0).abs() < 1e-6);
+    }
+}

@@ -33,9 +33,9 @@
 //! so tapers and sinker bars (continuity of u and of the effective force at each taper
 //! boundary, the boundary node carrying half of each side's mass) need nothing special. For
 //! an undamped uniform rod it is Everitt and Jennings' central-difference scheme,
-//! `u_{i+1} = 2 u_i - u_{i-1} + r^2 (u^{n+1} - 2 u^n + u^{n-1})`, `r = a dt / dx`, stable for
-//! `r >= 1`... read the other way: the march in x is stable when `dx <= a dt`, and exact
-//! (d'Alembert) when `dx = a dt`. We choose it over Gibbs' Fourier method because the
+//! `u_{i+1} = 2 u_i - u_{i-1} + r^2 (u^{n+1} - 2 u^n + u^{n-1})` with `r = dx / (a dt)`:
+//! the wave equation marched in x instead of t, stable for `r <= 1` (`dx <= a dt`) and exact
+//! for d'Alembert waves at `r = 1`. We choose it over Gibbs' Fourier method because the
 //! deviated-well terms are nonlinear and vary along the string (friction `mu N s(v)`, N from
 //! the tension being computed, geometry and immersion at the moving MD): a march handles
 //! them node by node with the force known at that node, while Gibbs' method needs them as a
