@@ -10,12 +10,14 @@
 //! exponent notation, or the shortest form that reads back to the same `f64`): see
 //! [`Cell`].
 
+mod card;
 mod longitudinal;
 mod report;
 mod simulate;
 mod summary;
 mod trajectory;
 
+pub use card::PumpCardTable;
 pub use longitudinal::{AxialTable, CardsTable};
 pub use report::{
     CriticalDepthRow, CriticalDepthsTable, GuideRow, GuidesTable, ReportCouplingRow,
@@ -211,6 +213,7 @@ pub fn catalogue() -> Vec<TableDoc> {
         report::GUIDES_DOC,
         report::BATCH_WEAR_DOC,
         BATCH_DOC,
+        card::PUMP_CARD_DOC,
     ]
 }
 
