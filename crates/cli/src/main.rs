@@ -49,6 +49,8 @@ enum Command {
     Report(cmd::report::Args),
     /// Multi-run batches over many wells.
     Batch(cmd::batch::Args),
+    /// Diagnostic of a measured surface card: pump card, fillage, intake pressure.
+    Card(cmd::card::Args),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +61,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Report(a) => cmd::report::run(a),
         Command::Batch(a) => cmd::batch::run(a),
+        Command::Card(a) => cmd::card::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

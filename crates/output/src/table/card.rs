@@ -43,7 +43,10 @@ impl Table for PumpCardTable<'_> {
         PUMP_CARD_COLUMNS.to_vec()
     }
     fn len(&self) -> usize {
-        self.time.len().min(self.position.len()).min(self.load.len())
+        self.time
+            .len()
+            .min(self.position.len())
+            .min(self.load.len())
     }
     fn row(&self, k: usize, c: &mut Vec<Cell>) {
         c.extend([
