@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use crate::error::InputError;
+use crate::error::{quote, InputError};
 use crate::survey::{Station, Survey};
 
 use crate::units::{FOOT, INCH};
@@ -16,6 +16,15 @@ use crate::units::{FOOT, INCH};
 /// Real surveys change by a few degrees per station; beyond this the survey is almost surely
 /// wrong (a unit mix-up), and the smooth trajectory could not interpolate the tangent.
 pub const MAX_STATION_DOGLEG_DEG: f64 = 120.0;
+
+/// Fewest samples of a position file: the periodic spline of the measured motion needs four
+/// (rodwear-longitudinal's `motion` refuses fewer).
+pub const MIN_POSITION_SAMPLES: usize = 4;
+
+/// Deepest measured depth of a survey station, m. The deepest boreholes reach some 12 km and
+/// the longest extended-reach wells some 15 km; a station beyond 20 km is a unit or typing
+/// mistake (`1e9`), and the trajectory written per metre would never end.
+pub const MAX_MD_M: f64 = 20_000.0;
 
 /// One significant line: 1-based line number and its cells.
 struct Row<'a> {
@@ -41,6 +50,17 @@ fn rows(text: &str) -> impl Iterator<Item = Row<'_>> {
     })
 }
 
+/// A user's cell or column name as a message shows it: as written when it is short and
+/// plain, else [`quote`]d (escaped, cut to a short excerpt).
+fn shown(raw: &str) -> String {
+    let q = quote(raw);
+    if q.len() == raw.len() + 2 && !raw.contains(char::is_whitespace) && !raw.is_empty() {
+        raw.to_string()
+    } else {
+        q
+    }
+}
+
 /// Parse one numeric cell; `name` is the column for messages.
 fn number(path: &Path, line: usize, name: &str, cell: &str) -> Result<f64, InputError> {
     let err = |msg: String| Err(InputError::new(path, msg).at_line(line).field(name));
@@ -49,8 +69,8 @@ fn number(path: &Path, line: usize, name: &str, cell: &str) -> Result<f64, Input
     }
     match cell.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => err(format!("\"{cell}\" is not a finite number")),
-        Err(_) => err(format!("\"{cell}\" is not a number")),
+        Ok(_) => err(format!("{} is not a finite number", quote(cell))),
+        Err(_) => err(format!("{} is not a number", quote(cell))),
     }
 }
 
@@ -112,11 +132,15 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
             let msg = if raw.is_empty() {
                 format!("empty column name in the header (accepted: {SURVEY_COLUMNS})")
             } else {
-                format!("unknown column \"{raw}\" (accepted: {SURVEY_COLUMNS})")
+                format!("unknown column {} (accepted: {SURVEY_COLUMNS})", quote(raw))
             };
             InputError::new(path, msg)
                 .at_line(hline)
-                .field(if raw.is_empty() { "header" } else { raw })
+                .field(if raw.is_empty() {
+                    "header".to_string()
+                } else {
+                    shown(raw)
+                })
         })?;
         let slot = match col {
             SurveyColumn::Md(_) => Some(&mut md_col),
@@ -128,10 +152,10 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
             if let Some((_, prev)) = slot.replace((j, name.clone())) {
                 return Err(InputError::new(
                     path,
-                    format!("column given twice (also as \"{prev}\")"),
+                    format!("column given twice (also as {})", quote(&prev)),
                 )
                 .at_line(hline)
-                .field(raw.to_string()));
+                .field(shown(raw)));
             }
         }
         columns.push((name, col));
@@ -189,12 +213,25 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
         let inc_raw = number(path, line, &inc_name, row.cells[inc_j])?;
         let azi_raw = number(path, line, &azi_name, row.cells[azi_j])?;
         let md = md_raw * md_f;
+        if md.abs() > MAX_MD_M {
+            return Err(InputError::new(
+                path,
+                format!(
+                    "{} {md_unit} is beyond {MAX_MD_M} m of measured depth (no well is that deep: check the unit of the column)",
+                    shown(md_cell)
+                ),
+            )
+            .at_line(line)
+            .field(md_name.clone()));
+        }
         match prev {
             Some((prev_md, prev_cell, _)) if md <= prev_md => {
                 return Err(InputError::new(
                     path,
                     format!(
-                        "{md_cell} {md_unit} is not greater than the previous station ({prev_cell} {md_unit})"
+                        "{} {md_unit} is not greater than the previous station ({} {md_unit})",
+                        shown(md_cell),
+                        shown(prev_cell)
                     ),
                 )
                 .at_line(line)
@@ -204,7 +241,8 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
                 return Err(InputError::new(
                     path,
                     format!(
-                        "the first station is at {md_cell} {md_unit}; the survey must start at the wellhead (MD 0) or above it"
+                        "the first station is at {} {md_unit}; the survey must start at the wellhead (MD 0) or above it",
+                        shown(md_cell)
                     ),
                 )
                 .at_line(line)
@@ -219,7 +257,7 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
                 path,
                 format!(
                     "{} {inc_unit} is outside [0, 180] degrees",
-                    row.cells[inc_j]
+                    shown(row.cells[inc_j])
                 ),
             )
             .at_line(line)
@@ -282,8 +320,8 @@ pub fn normalise_azimuth(azimuth: f64) -> f64 {
 }
 
 /// Parse a measured polished-rod position file: header `time_s` and `position_m` (or
-/// `position_ft`, `position_in`), one sample per row, time strictly increasing, at least three
-/// samples, covering one stroke cycle (the last sample closes the cycle). Positions are
+/// `position_ft`, `position_in`), one sample per row, time strictly increasing, at least four
+/// samples ([`MIN_POSITION_SAMPLES`]), covering one stroke cycle (the last sample closes the cycle). Positions are
 /// returned in m, positive down from the top of the stroke (the minimum is subtracted).
 pub fn parse_position_file(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, InputError> {
     let mut it = rows(text);
@@ -304,10 +342,13 @@ pub fn parse_position_file(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, I
             _ => {
                 return Err(InputError::new(
                     path,
-                    format!("unknown column \"{raw}\" (accepted: time_s, position_m|position_ft|position_in)"),
+                    format!(
+                        "unknown column {} (accepted: time_s, position_m|position_ft|position_in)",
+                        quote(raw)
+                    ),
                 )
                 .at_line(hline)
-                .field(raw.to_string()))
+                .field(shown(raw)))
             }
         }
     }
@@ -345,7 +386,7 @@ pub fn parse_position_file(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, I
                     path,
                     format!(
                         "{} s is not later than the previous sample ({tp} s)",
-                        row.cells[tcol]
+                        shown(row.cells[tcol])
                     ),
                 )
                 .at_line(row.line)
@@ -354,11 +395,11 @@ pub fn parse_position_file(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, I
         }
         samples.push((t, x));
     }
-    if samples.len() < 3 {
+    if samples.len() < MIN_POSITION_SAMPLES {
         return Err(InputError::new(
             path,
             format!(
-                "{} sample(s); at least three are needed for one cycle",
+                "{} sample(s); at least four are needed for one cycle (the periodic spline through them needs four)",
                 samples.len()
             ),
         )
@@ -440,7 +481,9 @@ mod tests {
     #[test]
     fn position_file_is_validated() {
         let q = Path::new("pr.csv");
-        let s = parse_position_file("time_s,position_m\n0,1\n5,4\n10,1\n", q).unwrap();
+        let s = parse_position_file("time_s,position_m\n0,1\n5,4\n7,2\n10,1\n", q).unwrap();
+        let e = parse_position_file("time_s,position_m\n0,1\n5,4\n10,1\n", q).unwrap_err();
+        assert!(e.to_string().contains("at least four"), "{e}");
         assert!((s[1].1 - 3.0).abs() < 1e-12);
         let e = parse_position_file("time_s,position_m\n0,1\n0,4\n10,1\n", q).unwrap_err();
         assert_eq!((e.line, e.field.as_deref()), (Some(3), Some("time_s")));

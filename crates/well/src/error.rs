@@ -59,3 +59,44 @@ impl fmt::Display for InputError {
 }
 
 impl std::error::Error for InputError {}
+
+/// Most characters of a user's text that a message quotes.
+pub const QUOTE_MAX_CHARS: usize = 40;
+
+/// A user's text (a cell, a value, a line) as a message quotes it: in double quotes, at most
+/// [`QUOTE_MAX_CHARS`] characters of it, control characters and quotes escaped (`\0`, `\t`,
+/// `\u{1b}`, `\"`), and `…` where it was cut. Every message that echoes what a user wrote goes
+/// through here, so that a NUL byte, a terminal escape or a 20 MB cell never reaches a
+/// terminal or an output file (batch.csv's error column) as written.
+pub fn quote(text: &str) -> String {
+    let mut out = String::with_capacity(QUOTE_MAX_CHARS + 8);
+    out.push('"');
+    let mut chars = text.chars();
+    for c in chars.by_ref().take(QUOTE_MAX_CHARS) {
+        if c.is_control() || c == '"' || c == '\\' || c == '\u{feff}' {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    if chars.next().is_some() {
+        out.push('…');
+    }
+    out.push('"');
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quote;
+
+    #[test]
+    fn quote_escapes_and_cuts() {
+        assert_eq!(quote("22 mm"), "\"22 mm\"");
+        assert_eq!(quote("a\0b\u{1b}[31m\"c"), "\"a\\0b\\u{1b}[31m\\\"c\"");
+        let long = "x".repeat(20_000_000);
+        let q = quote(&long);
+        assert_eq!(q, format!("\"{}…\"", "x".repeat(40)));
+        assert_eq!(quote(&"é".repeat(40)), format!("\"{}\"", "é".repeat(40)));
+    }
+}

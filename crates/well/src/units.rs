@@ -149,29 +149,29 @@ const UNITS: &[(&str, Dimension, f64)] = &[
 /// Why a quantity string could not be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UnitError {
-    #[error("\"{text}\" has no unit; write it as e.g. \"{example} {unit}\" (units for {dimension}: {units})", example = .value, unit = .suggest, units = .dimension.examples())]
+    #[error("{q} has no unit; write it as e.g. \"{example} {unit}\" (units for {dimension}: {units})", example = .value, unit = .suggest, units = .dimension.examples(), q = crate::error::quote(.text))]
     MissingUnit {
         text: String,
         value: f64,
         suggest: &'static str,
         dimension: Dimension,
     },
-    #[error("\"{text}\": unknown unit \"{unit}\" for {dimension} (use one of: {units})", units = .dimension.examples())]
+    #[error("{q}: unknown unit {uq} for {dimension} (use one of: {units})", units = .dimension.examples(), q = crate::error::quote(.text), uq = crate::error::quote(.unit))]
     UnknownUnit {
         text: String,
         unit: String,
         dimension: Dimension,
     },
-    #[error("\"{text}\": \"{unit}\" is a unit of {found}, but a {dimension} is expected (use one of: {units})", units = .dimension.examples())]
+    #[error("{q}: {uq} is a unit of {found}, but a {dimension} is expected (use one of: {units})", units = .dimension.examples(), q = crate::error::quote(.text), uq = crate::error::quote(.unit))]
     WrongDimension {
         text: String,
         unit: String,
         found: Dimension,
         dimension: Dimension,
     },
-    #[error("\"{text}\" is not a number followed by a unit")]
+    #[error("{q} is not a number followed by a unit", q = crate::error::quote(.text))]
     NotANumber { text: String },
-    #[error("\"{text}\" is not finite")]
+    #[error("{q} is not finite", q = crate::error::quote(.text))]
     NotFinite { text: String },
 }
 

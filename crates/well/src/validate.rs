@@ -40,6 +40,11 @@ pub const MIN_NODE_SPACING: f64 = 0.05;
 /// segments, a tenth of the step); the grid convergence test needs no finer than 2.5 m.
 pub const MIN_SEGMENT_LENGTH: f64 = 0.5;
 
+/// Fastest accepted `unit.speed`: 60 strokes per minute (1 Hz), three times the fastest
+/// beam pumping units. Beyond it the longitudinal model's wave does not settle (1e6 spm
+/// diverged at once, reported as a failed run instead of bad input).
+pub const MAX_SPEED: f64 = 1.0;
+
 impl Well {
     /// Check the whole well (see the [module docs](crate::validate)). The error names the field
     /// path, e.g. `rods[1].rod_length: -1 m must be greater than zero`; it has no file or line
@@ -414,7 +419,18 @@ impl Checker<'_> {
                 ),
             ));
         }
-        self.positive(&self.val("unit.speed", u.speed, Some(Dimension::StrokeRate)))?;
+        let speed = self.val("unit.speed", u.speed, Some(Dimension::StrokeRate));
+        self.positive(&speed)?;
+        if speed.si > MAX_SPEED {
+            return Err(self.err(
+                &speed,
+                format!(
+                    "{} is faster than {} spm, the fastest pumping speed accepted (rod pumping units run at up to about 20 spm)",
+                    speed.text,
+                    MAX_SPEED * 60.0
+                ),
+            ));
+        }
         match &u.kind {
             UnitKind::Harmonic => Ok(()),
             UnitKind::Conventional(g) => self.conventional(g),
@@ -445,10 +461,14 @@ impl Checker<'_> {
         // |P - C| <= K - R and K + R <= P + C.
         let k = crank_to_saddle(g);
         if !(g.r < k && (g.p - g.c).abs() <= k - g.r && k + g.r <= g.p + g.c) {
-            let r = self.len("unit.R", g.r);
+            // Blame the crank R when a shorter crank would turn; otherwise no crank turns with
+            // this pitman P, beam C and frame (I, H, G), and the pitman is named.
+            let r_max = (k - (g.p - g.c).abs()).min(g.p + g.c - k);
+            let key = if r_max > 0.0 { "R" } else { "P" };
+            let blamed = self.len(&format!("unit.{key}"), if key == "R" { g.r } else { g.p });
             return Err(self.src.error(
-                r.line,
-                "unit.R",
+                blamed.line,
+                &blamed.field,
                 format!(
                     "the geometry cannot turn a full crank revolution (need |P - C| <= K - R and K + R <= P + C, with K = sqrt(I^2 + (H - G)^2) = {k:.3} m)"
                 ),

@@ -161,7 +161,7 @@ fn wrong_types_and_units() {
     let e = err(&format!("{BASE}\n[pump2]\n"));
     assert_err(&e, 18, "pump2", "unknown key");
     let e = err(&BASE.replace("[pump]\n", "[pump]\nfillage = \"0.9\"\n"));
-    assert_err(&e, 12, "pump.fillage", "invalid type");
+    assert_err(&e, 12, "pump.fillage", "expected a plain number");
 }
 
 #[test]
@@ -354,7 +354,7 @@ fn measured_unit_reads_its_position_file() {
         (Path::new("w/pr.csv"), Some(3), Some("position_m"))
     );
     let e = parse(&text).unwrap_err();
-    assert_err(&e, 16, "unit.position_file", "cannot read");
+    assert_err(&e, 16, "unit.position_file", "file not found");
 }
 
 #[test]

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use toml::Spanned;
 
+use crate::error::quote;
 use crate::units::{parse_quantity, Dimension};
 use crate::validate::{si_unit, Checker, Source, Val, Written};
 use crate::InputError;
@@ -124,6 +125,13 @@ impl<'a> Ctx<'a> {
         let text = match q.get_ref() {
             toml::Value::String(s) => s.clone(),
             toml::Value::Integer(i) => i.to_string(),
+            toml::Value::Float(f) if !f.is_finite() => return Err(self.err(
+                &span,
+                field,
+                format!(
+                    "{f} is not a finite number (and a quantity needs a unit, such as \"22 mm\")"
+                ),
+            )),
             toml::Value::Float(f) => f.to_string(),
             other => {
                 return Err(self.err(
@@ -141,7 +149,7 @@ impl<'a> Ctx<'a> {
             si,
             line: Some(self.line(&span)),
             field: field.to_string(),
-            text: format!("\"{text}\""),
+            text: quote(&text),
         }))
     }
 
@@ -198,7 +206,7 @@ impl<'a> Ctx<'a> {
     /// A TOML or deserialisation error: line from the span, key path reconstructed from the
     /// text (the table header above the error and the key on its line).
     pub fn toml_error(&self, e: &toml::de::Error) -> InputError {
-        let msg = e.message().trim().to_string();
+        let msg = tame(e.message().trim());
         let Some(span) = e.span() else {
             let mut err = InputError::new(self.path, msg.clone());
             if let Some(name) = backticked(&msg, "missing field") {
@@ -239,6 +247,9 @@ impl<'a> Ctx<'a> {
         } else if !at.table.is_empty() {
             err = err.field(at.table);
         }
+        if let Some(m) = invalid_type(&msg, err.field.as_deref().unwrap_or("")) {
+            err = err.message_replace(m);
+        }
         err
     }
 }
@@ -251,6 +262,60 @@ impl MessageReplace for InputError {
         self.message = m;
         self
     }
+}
+
+/// A message of the TOML reader as shown: control characters escaped, and cut short, since it
+/// may quote what the user wrote.
+fn tame(msg: &str) -> String {
+    const MAX: usize = 300;
+    let mut out = String::new();
+    for (n, c) in msg.chars().enumerate() {
+        if n == MAX {
+            out.push('…');
+            break;
+        }
+        if c.is_control() && c != '\n' {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// serde's "invalid type: string \"62 mm\", expected struct RawTubing" in the words of
+/// well.toml: what was expected at `field` and what kind of value was found (not the value,
+/// which may be long or anything at all).
+fn invalid_type(msg: &str, field: &str) -> Option<String> {
+    let (found, expected) = msg
+        .strip_prefix("invalid type: ")
+        .or_else(|| msg.strip_prefix("invalid value: "))?
+        .split_once(", expected ")?;
+    let found = match found.split([' ', '`', '"']).next().unwrap_or("") {
+        "string" => "a string".to_string(),
+        "integer" => match found.split('`').nth(1) {
+            Some(v) if v.len() <= 24 => format!("the integer {v}"),
+            _ => "an integer".to_string(),
+        },
+        "floating" => "a number with a fraction".to_string(),
+        "boolean" => "a boolean".to_string(),
+        "map" => "a table".to_string(),
+        "sequence" => "an array".to_string(),
+        _ => "a value of another type".to_string(),
+    };
+    let key = field.rsplit('.').next().unwrap_or(field);
+    let key = key.split('[').next().unwrap_or(key);
+    let expected = match expected.trim() {
+        e if e.starts_with("struct ") => format!("a table ([{field}])"),
+        "a sequence" => format!("an array of tables (one [[{key}]] header per entry)"),
+        "f64" | "f32" => "a plain number such as 0.5 (no quotes, no unit)".to_string(),
+        "u8" | "u16" | "u32" | "u64" | "usize" => "a whole number, zero or more".to_string(),
+        "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number".to_string(),
+        "a string" => "a string in double quotes".to_string(),
+        "a boolean" => "true or false".to_string(),
+        other => other.replace("struct ", "").to_string(),
+    };
+    Some(format!("expected {expected}, found {found}"))
 }
 
 /// `name` from a serde message like "unknown field `name`, expected ...".

@@ -53,6 +53,48 @@ struct RawWell {
     wear: Option<wear::RawWear>,
 }
 
+/// Why a file named in well.toml could not be read, in words (the path is named beside it).
+fn read_failure(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "file not found".to_string(),
+        std::io::ErrorKind::IsADirectory => "is a directory, not a file".to_string(),
+        std::io::ErrorKind::InvalidData => "not a text file (it is not valid UTF-8)".to_string(),
+        std::io::ErrorKind::PermissionDenied => "permission denied: cannot read it".to_string(),
+        _ => format!("cannot read it: {e}"),
+    }
+}
+
+/// A file named in well.toml (`survey`, `unit.position_file`) must lie in the well's folder:
+/// a relative path without `..`. A well folder is self-contained (it can be copied, archived
+/// and run by a batch anywhere), and a well.toml or a batch override written by someone else
+/// cannot make rodwear read a system file (`/etc/shadow`) into its messages and outputs.
+/// A symbolic link inside the folder is followed: placing it there is the folder owner's act.
+fn inside_well_folder(
+    cx: &Ctx<'_>,
+    value: &Spanned<String>,
+    field: &str,
+) -> Result<(), InputError> {
+    let p = Path::new(value.get_ref());
+    let escapes = p.is_absolute()
+        || p.components().any(|c| {
+            !matches!(
+                c,
+                std::path::Component::Normal(_) | std::path::Component::CurDir
+            )
+        });
+    if value.get_ref().is_empty() || escapes {
+        return Err(cx.err(
+            &value.span(),
+            field,
+            format!(
+                "{} is not a file of the well folder: name a file inside the well folder, relative to well.toml (no absolute path, no `..`), and copy the file there",
+                crate::error::quote(value.get_ref())
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Read a well from its folder or its well.toml.
 ///
 /// Reads well.toml, the survey it names (default `survey.csv`, relative to well.toml), and a
@@ -64,7 +106,7 @@ pub fn load_well(path: &Path) -> Result<Well, InputError> {
         let what = if e.kind() == std::io::ErrorKind::NotFound {
             "file not found (a well is a folder with well.toml and survey.csv)".to_string()
         } else {
-            format!("cannot read: {e}")
+            read_failure(&e)
         };
         InputError::new(&toml_path, what)
     })?;
@@ -128,13 +170,12 @@ pub fn parse_well(
         Some(s) => (s.get_ref().clone(), cx.line(&s.span())),
         None => (d::SURVEY_FILE.to_string(), 1),
     };
+    if let Some(s) = &raw.survey {
+        inside_well_folder(&cx, s, "survey")?;
+    }
     let (survey_path, survey_text) = read(&survey_rel);
     let survey_text = survey_text.map_err(|e| {
-        let what = if e.kind() == std::io::ErrorKind::NotFound {
-            "file not found".to_string()
-        } else {
-            format!("cannot read: {e}")
-        };
+        let what = read_failure(&e);
         InputError::new(
             &survey_path,
             format!("{what} (named by {}:{survey_line})", toml_path.display()),

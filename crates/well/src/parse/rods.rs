@@ -58,7 +58,10 @@ fn parse_taper(
                 return Err(cx.err(
                     &k.span(),
                     &f("kind"),
-                    format!("\"{other}\" is not a rod kind (use \"rod\" or \"sinker_bar\")"),
+                    format!(
+                        "{} is not a rod kind (use \"rod\" or \"sinker_bar\")",
+                        crate::error::quote(other)
+                    ),
                 ))
             }
         },

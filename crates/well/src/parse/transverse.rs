@@ -75,7 +75,10 @@ pub(super) fn parse(
                 return Err(cx.err(
                     &c.span(),
                     "transverse.contact_rule",
-                    format!("\"{other}\" is not a contact rule (use \"physical\" or \"paper\")"),
+                    format!(
+                        "{} is not a contact rule (use \"physical\" or \"paper\")",
+                        crate::error::quote(other)
+                    ),
                 ))
             }
         },

@@ -7,7 +7,9 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::ctx::{Ctx, Q};
+use super::inside_well_folder;
 use crate::csv_input::parse_position_file;
+use crate::error::quote;
 use crate::model::{ConventionalGeometry, PumpingUnit, UnitKind};
 use crate::units::Dimension;
 use crate::validate::{crank_to_saddle, Val};
@@ -54,8 +56,8 @@ pub(super) fn parse(
             &k.span(),
             "unit.kind",
             format!(
-                "\"{}\" is not a unit kind (use \"harmonic\", \"conventional\" or \"measured\")",
-                k.get_ref()
+                "{} is not a unit kind (use \"harmonic\", \"conventional\" or \"measured\")",
+                quote(k.get_ref())
             ),
         )
     };
@@ -74,7 +76,10 @@ pub(super) fn parse(
             Some(s) => Err(cx.err(
                 &s,
                 &format!("unit.{key}"),
-                format!("`{key}` is only used with kind = \"{only}\" (this unit is \"{kind}\")"),
+                format!(
+                    "`{key}` is only used with kind = \"{only}\" (this unit is {})",
+                    quote(&kind)
+                ),
             )),
             None => Ok(()),
         }
@@ -116,7 +121,7 @@ pub(super) fn parse(
             cx.err_line(
                 ul,
                 &format!("unit.{key}"),
-                format!("missing key `{key}` (required for kind = \"{kind}\")"),
+                format!("missing key `{key}` (required for kind = {})", quote(&kind)),
             )
         })
     };
@@ -148,9 +153,14 @@ pub(super) fn parse(
                     Some(r) => match r.get_ref().as_str() {
                         "clockwise" | "cw" => true,
                         "counterclockwise" | "counter-clockwise" | "ccw" => false,
-                        other => {
-                            return Err(cx.err(&r.span(), "unit.rotation", format!("\"{other}\" is not a rotation (use \"clockwise\" or \"counterclockwise\")")))
-                        }
+                        other => return Err(cx.err(
+                            &r.span(),
+                            "unit.rotation",
+                            format!(
+                                "{} is not a rotation (use \"clockwise\" or \"counterclockwise\")",
+                                quote(other)
+                            ),
+                        )),
                     },
                 },
             };
@@ -187,25 +197,37 @@ pub(super) fn parse(
                     "missing key `position_file` (required for kind = \"measured\")",
                 )
             })?;
+            inside_well_folder(cx, pf, "unit.position_file")?;
             let (path, text) = read(pf.get_ref());
             let text = text.map_err(|e| {
                 cx.err(
                     &pf.span(),
                     "unit.position_file",
-                    format!("cannot read {}: {e}", path.display()),
+                    format!("{}: {}", path.display(), super::read_failure(&e)),
                 )
             })?;
             let samples = parse_position_file(&text, &path)?;
             let (t0, tn) = (samples[0].0, samples[samples.len() - 1].0);
             let file_speed = 1.0 / (tn - t0);
             let file_stroke = samples.iter().map(|s| s.1).fold(0.0, f64::max);
-            for (given, from_file, what) in [
-                (&stroke, file_stroke, "stroke"),
-                (&speed, file_speed, "speed"),
+            // The file's figures in the units a user reads them in: m and strokes per minute.
+            for (given, from_file, what, shown) in [
+                (
+                    &stroke,
+                    file_stroke,
+                    "stroke",
+                    format!("{file_stroke:.4} m"),
+                ),
+                (
+                    &speed,
+                    file_speed,
+                    "speed",
+                    format!("{:.4} spm", file_speed * 60.0),
+                ),
             ] {
                 if let Some(v) = given {
                     if (v.si - from_file).abs() > 0.01 * from_file {
-                        return Err(cx.err_at(v, format!("{} differs from the position file's {what} ({from_file:.4} SI) by more than 1 %; leave it out", v.text)));
+                        return Err(cx.err_at(v, format!("{} differs from the position file's {what} ({shown}) by more than 1 %; leave it out", v.text)));
                     }
                 }
             }
