@@ -52,6 +52,8 @@ struct Case {
     #[serde(default)]
     stderr_lacks: Vec<String>,
     no_output: Option<bool>,
+    #[serde(default)]
+    file_checks: Vec<FileCheck>,
     known_failure: Option<String>,
     timeout_s: Option<u64>,
 }
@@ -76,6 +78,18 @@ struct FileSpec {
     symlink: Option<String>,
     #[serde(default)]
     dir: bool,
+}
+
+/// A file the command leaves (`out/batch.csv`, relative to `{tmp}`) and words it must and must
+/// not hold.
+#[derive(Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct FileCheck {
+    path: String,
+    #[serde(default)]
+    has: Vec<String>,
+    #[serde(default)]
+    lacks: Vec<String>,
 }
 
 #[derive(Deserialize, Clone)]
@@ -371,6 +385,24 @@ fn run_case(case: &Case) -> Outcome {
         && std::fs::read(out.join(STALE_FILE)).ok().as_deref() != Some(STALE_TEXT.as_bytes())
     {
         wrong.push(format!("the user's {{out}}/{STALE_FILE} did not survive"));
+    }
+    for fc in &case.file_checks {
+        match std::fs::read(tmp_path.join(&fc.path)) {
+            Err(e) => wrong.push(format!("{}: cannot read it: {e}", fc.path)),
+            Ok(bytes) => {
+                let text = String::from_utf8_lossy(&bytes);
+                for w in &fc.has {
+                    if !text.contains(w.as_str()) {
+                        wrong.push(format!("{} lacks {w:?}", fc.path));
+                    }
+                }
+                for w in &fc.lacks {
+                    if text.contains(w.as_str()) {
+                        wrong.push(format!("{} has {w:?}", fc.path));
+                    }
+                }
+            }
+        }
     }
     if wrong.is_empty() {
         Outcome::Passed
