@@ -84,8 +84,8 @@ impl PolishedRodMotion {
                 source,
                 "unit.speed",
                 format!(
-                    "pumping speed must be positive, got {} strokes/s",
-                    unit.speed
+                    "{} spm must be greater than zero (and finite)",
+                    unit.speed * 60.0
                 ),
             ));
         }
@@ -93,7 +93,7 @@ impl PolishedRodMotion {
             return Err(input(
                 source,
                 "unit.stroke",
-                format!("stroke must be positive, got {} m", unit.stroke),
+                format!("{} m must be greater than zero (and finite)", unit.stroke),
             ));
         }
         let period = 1.0 / unit.speed;
@@ -239,24 +239,21 @@ impl FourBar {
     /// Check the geometry and that it assembles at every crank angle.
     pub fn new(g: &ConventionalGeometry) -> Result<Self, String> {
         for (name, v) in [
-            ("a", g.a),
-            ("c", g.c),
-            ("i", g.i),
-            ("p", g.p),
-            ("h", g.h),
-            ("r", g.r),
+            ("A", g.a),
+            ("C", g.c),
+            ("I", g.i),
+            ("P", g.p),
+            ("H", g.h),
+            ("R", g.r),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!(
-                    "conventional geometry {name} must be positive, got {v} m"
+                    "{name} = {v} m must be greater than zero (and finite)"
                 ));
             }
         }
         if !(g.g.is_finite() && g.g >= 0.0) {
-            return Err(format!(
-                "conventional geometry g must be >= 0, got {} m",
-                g.g
-            ));
+            return Err(format!("G = {} m must not be negative (and finite)", g.g));
         }
         if g.h <= g.g {
             return Err(format!(

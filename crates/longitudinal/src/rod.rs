@@ -48,7 +48,7 @@ impl RodGrid {
         if !(segment_length.is_finite() && segment_length > 0.0) {
             return Err(InputError::new(
                 source,
-                format!("segment length must be positive, got {segment_length} m"),
+                format!("{segment_length} m must be greater than zero (and finite)"),
             )
             .field("longitudinal.segment_length"));
         }
@@ -62,18 +62,19 @@ impl RodGrid {
         let mut travel_time = 0.0;
         for (j, r) in rods.iter().enumerate() {
             let field = |f: &str| format!("rods[{j}].{f}");
-            for (name, v) in [
-                ("diameter", r.diameter),
-                ("length", r.length),
-                ("rod_length", r.rod_length),
-                ("density", r.density),
-                ("elastic_modulus", r.elastic_modulus),
+            for (name, v, unit) in [
+                ("diameter", r.diameter, "m"),
+                ("length", r.length, "m"),
+                ("rod_length", r.rod_length, "m"),
+                ("density", r.density, "kg/m3"),
+                ("elastic_modulus", r.elastic_modulus, "Pa"),
             ] {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(
-                        InputError::new(source, format!("must be positive, got {v}"))
-                            .field(field(name)),
-                    );
+                    return Err(InputError::new(
+                        source,
+                        format!("{v} {unit} must be greater than zero (and finite)"),
+                    )
+                    .field(field(name)));
                 }
             }
             let area = r.area();

@@ -22,6 +22,7 @@
 //! [`MIN_SEGMENT_LENGTH`], so that a mistyped spacing (`1 mm`, `1e-300 m`) is refused at once
 //! instead of running for minutes or exhausting memory (docs/formats.md, "Limits").
 
+use crate::csv_input::MIN_POSITION_SAMPLES;
 use crate::model::*;
 use crate::trajectory::Trajectory;
 use crate::units::Dimension;
@@ -477,15 +478,16 @@ impl Checker<'_> {
         Ok(())
     }
 
-    /// Measured motion: at least two samples, finite, time strictly increasing. (The position
-    /// file reader guarantees this for a file; this is for samples set in code.)
+    /// Measured motion: at least [`MIN_POSITION_SAMPLES`] samples (the periodic spline needs
+    /// four), finite, time strictly increasing. (The position file reader guarantees this for
+    /// a file; this is for samples set in code.)
     fn measured(&self, samples: &[(f64, f64)]) -> R {
         let v = self.val("unit.position_file", samples.len() as f64, None);
-        if samples.len() < 2 {
+        if samples.len() < MIN_POSITION_SAMPLES {
             return Err(self.err(
                 &v,
                 format!(
-                    "{} samples: the measured motion needs at least two",
+                    "{} samples: the measured motion needs at least four",
                     samples.len()
                 ),
             ));

@@ -125,13 +125,15 @@ impl<'a> Ctx<'a> {
         let text = match q.get_ref() {
             toml::Value::String(s) => s.clone(),
             toml::Value::Integer(i) => i.to_string(),
-            toml::Value::Float(f) if !f.is_finite() => return Err(self.err(
-                &span,
-                field,
-                format!(
+            toml::Value::Float(f) if !f.is_finite() => {
+                return Err(self.err(
+                    &span,
+                    field,
+                    format!(
                     "{f} is not a finite number (and a quantity needs a unit, such as \"22 mm\")"
                 ),
-            )),
+                ))
+            }
             toml::Value::Float(f) => f.to_string(),
             other => {
                 return Err(self.err(

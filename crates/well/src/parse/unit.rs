@@ -153,14 +153,16 @@ pub(super) fn parse(
                     Some(r) => match r.get_ref().as_str() {
                         "clockwise" | "cw" => true,
                         "counterclockwise" | "counter-clockwise" | "ccw" => false,
-                        other => return Err(cx.err(
-                            &r.span(),
-                            "unit.rotation",
-                            format!(
+                        other => {
+                            return Err(cx.err(
+                                &r.span(),
+                                "unit.rotation",
+                                format!(
                                 "{} is not a rotation (use \"clockwise\" or \"counterclockwise\")",
                                 quote(other)
                             ),
-                        )),
+                            ))
+                        }
                     },
                 },
             };
