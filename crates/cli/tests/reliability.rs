@@ -129,7 +129,8 @@ fn repo() -> PathBuf {
 }
 
 enum Outcome {
-    Passed,
+    /// With the command's stderr, shown under `RELIABILITY_SHOW=1`.
+    Passed(String),
     /// The case did not behave as written: what was wrong.
     Failed(String),
     /// The case itself is wrong (an edit that finds nothing, a missing well).
@@ -405,7 +406,7 @@ fn run_case(case: &Case) -> Outcome {
         }
     }
     if wrong.is_empty() {
-        Outcome::Passed
+        Outcome::Passed(stderr)
     } else {
         let shown: String = stderr.chars().take(2000).collect();
         Outcome::Failed(format!(
@@ -469,13 +470,18 @@ fn reliability_suite() {
     });
     let results = results.into_inner().unwrap();
 
+    let show = std::env::var_os("RELIABILITY_SHOW").is_some();
     let mut known = Vec::new();
     for ((file, case), outcome) in cases.iter().zip(results) {
         let head = format!("{file}: {:?}", case.name);
         match (outcome.unwrap(), &case.known_failure) {
             (Outcome::Broken(why), _) => failures.push(format!("{head}: broken case: {why}")),
-            (Outcome::Passed, None) => {}
-            (Outcome::Passed, Some(reason)) => failures.push(format!(
+            (Outcome::Passed(stderr), None) => {
+                if show {
+                    eprintln!("{head}: {}", stderr.trim_end());
+                }
+            }
+            (Outcome::Passed(_), Some(reason)) => failures.push(format!(
                 "{head}: marked known_failure ({reason}) but passes now: remove the mark"
             )),
             (Outcome::Failed(why), None) => failures.push(format!("{head}: {why}")),

@@ -61,6 +61,17 @@ fn shown(raw: &str) -> String {
     }
 }
 
+/// A column name as the field of a message: the name when it is plain, else `other` (the
+/// message quotes it already; a field is not repeated escaped).
+fn plain_or(raw: &str, other: &str) -> String {
+    let s = shown(raw);
+    if s == raw {
+        s
+    } else {
+        other.to_string()
+    }
+}
+
 /// Parse one numeric cell; `name` is the column for messages.
 fn number(path: &Path, line: usize, name: &str, cell: &str) -> Result<f64, InputError> {
     let err = |msg: String| Err(InputError::new(path, msg).at_line(line).field(name));
@@ -136,11 +147,7 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
             };
             InputError::new(path, msg)
                 .at_line(hline)
-                .field(if raw.is_empty() {
-                    "header".to_string()
-                } else {
-                    shown(raw)
-                })
+                .field(plain_or(raw, "header"))
         })?;
         let slot = match col {
             SurveyColumn::Md(_) => Some(&mut md_col),
@@ -155,7 +162,7 @@ pub fn parse_survey(text: &str, path: &Path) -> Result<Survey, InputError> {
                     format!("column given twice (also as {})", quote(&prev)),
                 )
                 .at_line(hline)
-                .field(shown(raw)));
+                .field(plain_or(raw, "header")));
             }
         }
         columns.push((name, col));
@@ -348,7 +355,7 @@ pub fn parse_position_file(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, I
                     ),
                 )
                 .at_line(hline)
-                .field(shown(raw)))
+                .field(plain_or(raw, "header")))
             }
         }
     }

@@ -162,7 +162,7 @@ pub enum UnitError {
         unit: String,
         dimension: Dimension,
     },
-    #[error("{q}: {uq} is a unit of {found}, but a {dimension} is expected (use one of: {units})", units = .dimension.examples(), q = crate::error::quote(.text), uq = crate::error::quote(.unit))]
+    #[error("{q}: {uq} is a unit of {found}, but {dimension} is expected (use one of: {units})", units = .dimension.examples(), q = crate::error::quote(.text), uq = crate::error::quote(.unit))]
     WrongDimension {
         text: String,
         unit: String,

@@ -291,7 +291,8 @@ impl Checker<'_> {
             return Err(self.err(
                 &v,
                 format!(
-                    "the rod string is {string_length:.2} m long but the survey ({}) ends at {survey_end:.2} m MD",
+                    "the rod string is {} m long but the survey ({}) ends at {survey_end:.2} m MD",
+                    metres(string_length),
                     survey.path.display()
                 ),
             ));
@@ -598,6 +599,16 @@ impl Checker<'_> {
     /// The survey builds a trajectory (its errors name the survey file, where it has one).
     pub fn survey(&self, well: &Well) -> R {
         Trajectory::from_survey(&well.survey).map(|_| ())
+    }
+}
+
+/// A length in m for a message: two decimals, or three significant digits in exponent form
+/// when it is absurdly large (`1e300 m` of rods must not print 300 digits).
+fn metres(v: f64) -> String {
+    if v.abs() < 1e7 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.2e}")
     }
 }
 

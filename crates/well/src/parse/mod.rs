@@ -110,7 +110,17 @@ pub fn load_well(path: &Path) -> Result<Well, InputError> {
         };
         InputError::new(&toml_path, what)
     })?;
-    parse_well_at(&text, &toml_path, |_, _| {})
+    parse_well_at(&text, &toml_path, |_, _| {}).map_err(|mut e| {
+        // `rodwear trajectory wells/x/survey.csv`: say what WELL is, not only the TOML error.
+        let is_toml = toml_path.extension().is_some_and(|x| x == "toml");
+        if !is_toml && e.file == toml_path {
+            e.message = format!(
+                "{} (WELL is a well folder or its well.toml; this file is not TOML)",
+                e.message
+            );
+        }
+        e
+    })
 }
 
 /// The well.toml of a WELL argument: the folder's well.toml, or the path itself.
