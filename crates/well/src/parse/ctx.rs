@@ -237,11 +237,11 @@ impl<'a> Ctx<'a> {
             let t = if at.header { &at.parent } else { &at.table };
             err = err
                 .field(join(t, name))
-                .message_replace(format!("unknown key `{name}`{expected}"));
+                .message_replace(format!("unknown key {}{expected}", key_shown(name)));
         } else if let Some(name) = backticked(&msg, "missing field") {
             err = err
                 .field(join(&at.table, name))
-                .message_replace(format!("missing key `{name}` (required)"));
+                .message_replace(format!("missing key {} (required)", key_shown(name)));
         } else if at.header {
             err = err.field(at.table);
         } else if let Some(k) = at.key {
@@ -252,6 +252,14 @@ impl<'a> Ctx<'a> {
         if let Some(m) = invalid_type(&msg, err.field.as_deref().unwrap_or("")) {
             err = err.message_replace(m);
         }
+        // The key path comes from the user's text: a 20 MB or escape-laden key is quoted short.
+        err.field = err.field.map(|f| {
+            if f.chars().count() <= 80 && !f.chars().any(char::is_control) {
+                f
+            } else {
+                quote(&f)
+            }
+        });
         err
     }
 }
@@ -324,8 +332,18 @@ fn invalid_type(msg: &str, field: &str) -> Option<String> {
 fn backticked<'m>(msg: &'m str, prefix: &str) -> Option<&'m str> {
     let rest = msg.strip_prefix(prefix)?.trim_start();
     let rest = rest.strip_prefix('`')?;
-    let end = rest.find('`')?;
+    // A long key was cut by `tame`: the name runs to the end.
+    let end = rest.find('`').unwrap_or(rest.len());
     Some(&rest[..end])
+}
+
+/// A key named in a message: `` `name` `` when short, else quoted short.
+fn key_shown(name: &str) -> String {
+    if name.chars().count() <= 40 && !name.ends_with('…') {
+        format!("`{name}`")
+    } else {
+        quote(name)
+    }
 }
 
 /// Where byte `offset` of well.toml is: the table path in force there (`rods[1]`, `unit`;
