@@ -362,3 +362,40 @@ fn bad_toml_syntax_names_the_line() {
     let e = err(&BASE.replace("outer_diameter = \"73 mm\"", "outer_diameter = \"73 mm"));
     assert_eq!(e.line, Some(3), "{e}");
 }
+
+#[test]
+fn files_outside_the_well_folder_are_refused_unread() {
+    for path in ["/etc/shadow", "../x/survey.csv", "a/../../survey.csv", ""] {
+        let text = format!("survey = {path:?}\n{BASE}");
+        let mut asked = Vec::new();
+        let e = parse_well(&text, Path::new("w/well.toml"), "w", |name| {
+            asked.push(name.to_string());
+            (PathBuf::from(name), Ok(String::new()))
+        })
+        .unwrap_err();
+        assert!(asked.is_empty(), "{path}: read {asked:?}");
+        assert_err(&e, 1, "survey", "is not a file of the well folder");
+    }
+    // Inside the folder, subfolders and ./ are fine.
+    for path in ["./survey.csv", "data/../survey.csv"] {
+        let text = format!("survey = {path:?}\n{BASE}");
+        let r = parse_well(&text, Path::new("w/well.toml"), "w", |_| {
+            (PathBuf::from("survey.csv"), Ok(SURVEY.to_string()))
+        });
+        if path.contains("..") {
+            assert!(r.is_err(), "{path}");
+        } else {
+            assert!(r.is_ok(), "{path}: {:?}", r.err());
+        }
+    }
+}
+
+#[test]
+fn user_text_in_messages_is_quoted_short() {
+    let long = "x".repeat(100_000);
+    let e = err(&BASE.replacen("stroke = \"3 m\"", &format!("stroke = \"3 {long}\""), 1));
+    let m = e.to_string();
+    assert!(m.len() < 400 && m.contains('…'), "{m}");
+    let e = err(&BASE.replacen("stroke = \"3 m\"", "stroke = \"3\\u0000m\"", 1));
+    assert!(!e.to_string().contains('\0'), "{e}");
+}
