@@ -22,6 +22,7 @@
 //! [`MIN_SEGMENT_LENGTH`], so that a mistyped spacing (`1 mm`, `1e-300 m`) is refused at once
 //! instead of running for minutes or exhausting memory (docs/formats.md, "Limits").
 
+use crate::csv_input::MIN_POSITION_SAMPLES;
 use crate::model::*;
 use crate::trajectory::Trajectory;
 use crate::units::Dimension;
@@ -285,7 +286,8 @@ impl Checker<'_> {
             return Err(self.err(
                 &v,
                 format!(
-                    "the rod string is {string_length:.2} m long but the survey ({}) ends at {survey_end:.2} m MD",
+                    "the rod string is {} m long but the survey ({}) ends at {survey_end:.2} m MD",
+                    metres(string_length),
                     survey.path.display()
                 ),
             ));
@@ -446,10 +448,14 @@ impl Checker<'_> {
         // |P - C| <= K - R and K + R <= P + C.
         let k = crank_to_saddle(g);
         if !(g.r < k && (g.p - g.c).abs() <= k - g.r && k + g.r <= g.p + g.c) {
-            let r = self.len("unit.R", g.r);
+            // Blame the crank R when a shorter crank would turn; otherwise no crank turns with
+            // this pitman P, beam C and frame (I, H, G), and the pitman is named.
+            let r_max = (k - (g.p - g.c).abs()).min(g.p + g.c - k);
+            let key = if r_max > 0.0 { "R" } else { "P" };
+            let blamed = self.len(&format!("unit.{key}"), if key == "R" { g.r } else { g.p });
             return Err(self.src.error(
-                r.line,
-                "unit.R",
+                blamed.line,
+                &blamed.field,
                 format!(
                     "the geometry cannot turn a full crank revolution (need |P - C| <= K - R and K + R <= P + C, with K = sqrt(I^2 + (H - G)^2) = {k:.3} m)"
                 ),
@@ -458,15 +464,16 @@ impl Checker<'_> {
         Ok(())
     }
 
-    /// Measured motion: at least two samples, finite, time strictly increasing. (The position
-    /// file reader guarantees this for a file; this is for samples set in code.)
+    /// Measured motion: at least [`MIN_POSITION_SAMPLES`] samples (the periodic spline needs
+    /// four), finite, time strictly increasing. (The position file reader guarantees this for
+    /// a file; this is for samples set in code.)
     fn measured(&self, samples: &[(f64, f64)]) -> R {
         let v = self.val("unit.position_file", samples.len() as f64, None);
-        if samples.len() < 2 {
+        if samples.len() < MIN_POSITION_SAMPLES {
             return Err(self.err(
                 &v,
                 format!(
-                    "{} samples: the measured motion needs at least two",
+                    "{} samples: the measured motion needs at least four",
                     samples.len()
                 ),
             ));
@@ -577,6 +584,16 @@ impl Checker<'_> {
     /// The survey builds a trajectory (its errors name the survey file, where it has one).
     pub fn survey(&self, well: &Well) -> R {
         Trajectory::from_survey(&well.survey).map(|_| ())
+    }
+}
+
+/// A length in m for a message: two decimals, or three significant digits in exponent form
+/// when it is absurdly large (`1e300 m` of rods must not print 300 digits).
+fn metres(v: f64) -> String {
+    if v.abs() < 1e7 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.2e}")
     }
 }
 
