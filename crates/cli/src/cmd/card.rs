@@ -59,6 +59,7 @@ struct CardSummary<'a> {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    super::check_out_folder("--out", &args.out)?;
     let well = load_well(&args.well)?;
     let trajectory = Trajectory::from_survey(&well.survey)?;
     let card = read_card(&args.card, &well.unit).map_err(failed)?;
@@ -83,7 +84,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     let json =
         serde_json::to_string_pretty(&summary).map_err(|e| CliError::Failed(e.to_string()))?;
-    let mut out = OutputDir::new(&args.out)?;
+    let mut out = OutputDir::new(&args.out, "card")?;
     out.write(
         "pump_card.csv",
         PumpCardTable {
