@@ -63,7 +63,10 @@ pub fn taper_stresses(well: &Well, cycle: &PeriodicCycle) -> Vec<TaperStress> {
     for (j, r) in well.rods.iter().enumerate() {
         let area = r.area();
         let (max_force, min_force) = if j == 0 {
-            (cycle.peak_polished_rod_load(), cycle.min_polished_rod_load())
+            (
+                cycle.peak_polished_rod_load(),
+                cycle.min_polished_rod_load(),
+            )
         } else {
             let k = env
                 .x
@@ -76,8 +79,7 @@ pub fn taper_stresses(well: &Well, cycle: &PeriodicCycle) -> Vec<TaperStress> {
             )
         };
         let (smax, smin) = (max_force / area, min_force / area);
-        let (allowable, loading) =
-            modified_goodman(r.grade.min_tensile_strength(), sf, smax, smin);
+        let (allowable, loading) = modified_goodman(r.grade.min_tensile_strength(), sf, smax, smin);
         out.push(TaperStress {
             taper: j,
             top_x_m: top_x,

@@ -360,3 +360,40 @@ fn the_periodic_cycle_converges_with_the_grid() {
     // The default 5 m grid is within 0.2 % of the peak load of the 2.5 m grid (RMS).
     assert!(d[1] < 2e-3 * cards[2].peak_polished_rod_load());
 }
+
+/// Taper stresses: the first taper's top carries the polished-rod load; lower tapers carry
+/// less (the weight of the string above is gone) but a stress no smaller than their own area
+/// takes; the Goodman fields follow the RP 11BR formula.
+#[test]
+fn taper_stresses_follow_the_loads_at_the_taper_tops() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../wells/s-shaped");
+    let well = load_well(&dir).unwrap();
+    let traj = Trajectory::from_survey(&well.survey).unwrap();
+    let cycle = run_to_periodic(&well, &traj, &CycleOptions::from_well(&well)).unwrap();
+    let s = taper_stresses(&well, &cycle);
+    assert_eq!(s.len(), well.rods.len());
+    let a0 = well.rods[0].area();
+    assert!((s[0].max_stress_pa * a0 - cycle.peak_polished_rod_load()).abs() < 1e-6);
+    assert!((s[0].min_stress_pa * a0 - cycle.min_polished_rod_load()).abs() < 1e-6);
+    let env = cycle.envelope();
+    for (j, t) in s.iter().enumerate().skip(1) {
+        let above = &s[j - 1];
+        let f_max = t.max_stress_pa * well.rods[j].area();
+        // the string above a taper's top hangs from the polished rod: its top carries less
+        assert!(
+            f_max < above.max_stress_pa * well.rods[j - 1].area(),
+            "taper {j}"
+        );
+        // and it is the envelope at that depth
+        let k = env.x.iter().position(|&x| x > t.top_x_m + 1e-9).unwrap();
+        assert!((f_max - env.true_max[k]).abs() < 1e-9 * f_max.abs().max(1.0));
+        let (sa, l) = modified_goodman(
+            t.grade.min_tensile_strength(),
+            well.fluid.service_factor,
+            t.max_stress_pa,
+            t.min_stress_pa,
+        );
+        assert_eq!(sa.to_bits(), t.allowable_stress_pa.to_bits());
+        assert_eq!(l.to_bits(), t.goodman_loading.to_bits());
+    }
+}

@@ -61,7 +61,10 @@ fn minimal_well_takes_documented_defaults() {
     let w = parse(BASE).unwrap();
     assert_eq!(w.name, "w");
     // 22 mm is the API 7/8 in size: its mass per length is the RP 11L weight, 2.224 lb/ft.
-    assert!(close(mass_per_length(&w.rods[0]), 2.224 * 0.45359237 / 0.3048));
+    assert!(close(
+        mass_per_length(&w.rods[0]),
+        2.224 * 0.45359237 / 0.3048
+    ));
     assert!(close(
         w.rods[0].elastic_modulus,
         defaults::STEEL_ELASTIC_MODULUS
@@ -143,7 +146,12 @@ fn api_rod_sizes_weigh_what_api_rp_11l_says_unless_told_otherwise() {
         "rod_length = \"9 m\"\ndensity = \"7850 kg/m3\"\nweight_per_length = \"2.3 lb/ft\"\n",
         1,
     ));
-    assert_err(&e, 10, "rods[0].weight_per_length", "give one of `density` and `weight_per_length`");
+    assert_err(
+        &e,
+        10,
+        "rods[0].weight_per_length",
+        "give one of `density` and `weight_per_length`",
+    );
     let e = err(&base.replacen(
         "rod_length = \"9 m\"\n",
         "rod_length = \"9 m\"\nweight_per_length = \"2.3 lbf\"\n",

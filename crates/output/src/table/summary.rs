@@ -200,8 +200,7 @@ impl TaperStressRow {
                 max_stress_mpa: t.max_stress_pa / 1e6,
                 min_stress_mpa: t.min_stress_pa / 1e6,
                 allowable_stress_mpa: t.allowable_stress_pa / 1e6,
-                goodman_loading_percent: Some(100.0 * t.goodman_loading)
-                    .filter(|v| v.is_finite()),
+                goodman_loading_percent: Some(100.0 * t.goodman_loading).filter(|v| v.is_finite()),
             })
             .collect()
     }

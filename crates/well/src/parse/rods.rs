@@ -235,8 +235,8 @@ fn parse_taper(
                 &g.span(),
                 &f("grade"),
                 format!(
-                    "\"{}\" is not a rod grade (use {})",
-                    g.get_ref(),
+                    "{} is not a rod grade (use {})",
+                    crate::error::quote(g.get_ref()),
                     names.join(", ")
                 ),
             )
