@@ -210,9 +210,9 @@ fn unknown_keys_are_errors_naming_the_key() {
     assert_err(&e, 1, "colour", "unknown key");
     let e = err(&BASE.replace(
         "rod_length = \"9 m\"",
-        "rod_length = \"9 m\"\ngrade = \"D\"",
+        "rod_length = \"9 m\"\nmaterial = \"steel\"",
     ));
-    assert_err(&e, 9, "rods[0].grade", "unknown key");
+    assert_err(&e, 9, "rods[0].material", "unknown key");
     let e = err(&format!("{BASE}\n[wear]\nlife = 3\n"));
     assert_err(&e, 19, "wear.life", "unknown key");
 }
