@@ -5,6 +5,16 @@ use rodwear_transverse::TransverseError;
 use rodwear_wear::WearError;
 use rodwear_well::InputError;
 
+impl From<rodwear_card::CardError> for SimError {
+    fn from(e: rodwear_card::CardError) -> Self {
+        match e {
+            rodwear_card::CardError::Input(i) => SimError::Input(i),
+            rodwear_card::CardError::Longitudinal(l) => SimError::Longitudinal(l),
+            other => SimError::Card(other.to_string()),
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// An option of the run is out of range.
@@ -32,6 +42,9 @@ pub enum SimError {
     /// The transverse model failed (bad mesh or parameters, divergence with node and time).
     #[error("transverse model: {0}")]
     Transverse(#[from] TransverseError),
+    /// The measured card's diagnostic failed (other than by bad input, which is `Input`).
+    #[error("card diagnostic: {0}")]
+    Card(String),
     /// The wear model could not be set up.
     #[error("wear model: {0}")]
     Wear(#[from] WearError),

@@ -77,6 +77,7 @@
 //! rodwear-transverse ([`rodwear_transverse::TransverseSolver`]), the loop and its observers
 //! live here.
 
+mod card;
 mod compare;
 mod error;
 mod record;
@@ -85,6 +86,7 @@ mod run;
 mod setup;
 mod simulation;
 
+pub use card::CardLoading;
 pub use compare::compare;
 pub use error::SimError;
 pub use result::{

@@ -57,8 +57,12 @@ pub fn run(
         phase: "longitudinal",
         fraction: 0.0,
     });
-    let cycle = run_to_periodic(well, &trajectory, &CycleOptions::from_well(well))?;
     let geometry = geometry_table(well, &trajectory)?;
+    if let Some(card) = &opts.card {
+        let loading = crate::card::CardLoading::new(well, &trajectory, card)?;
+        return run_with(well, opts, geometry, &loading, progress);
+    }
+    let cycle = run_to_periodic(well, &trajectory, &CycleOptions::from_well(well))?;
     run_with(well, opts, geometry, &cycle, progress)
 }
 

@@ -34,6 +34,11 @@ pub struct SimOptions {
     /// Run transverse cycles until the cycle repeats instead of a fixed `cycles`: see
     /// [`PeriodicCriterion`]. None (default): exactly `cycles` cycles.
     pub until_periodic: Option<PeriodicCriterion>,
+    /// A measured surface card: its diagnostic (the axial force along the string computed
+    /// from the measured polished-rod position and load, [`crate::CardLoading`]) drives the
+    /// transverse models in [`run`](crate::run) instead of the predictive longitudinal model.
+    /// None (default): the predictive model. [`crate::Simulation`] ignores it.
+    pub card: Option<rodwear_card::SurfaceCard>,
 }
 
 /// When the transverse cycle counts as repeating: the per-node cycle-mean contact force of
@@ -72,6 +77,7 @@ impl Default for SimOptions {
             map_samples_per_cycle: 1000,
             wear: true,
             until_periodic: None,
+            card: None,
         }
     }
 }
