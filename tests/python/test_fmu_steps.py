@@ -232,3 +232,49 @@ def test_a_huge_step_is_refused_at_once_saying_how_long_a_step_may_be(fmu):
     s.doStep(0.0, 0.5)
     s.terminate()
     s.freeInstance()
+
+
+def test_an_input_jump_faster_than_any_unit_is_refused_naming_the_time(fmu):
+    """A 1 m jump of the input within a 10 ms step asks for 100 m/s of the polished rod:
+    fmi2Error at that step, with the speed and the time in the message, no diverged solver."""
+    from ctypes import byref
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (
+        fmi2CallbackAllocateMemoryTYPE,
+        fmi2CallbackFreeMemoryTYPE,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
+    from fmpy.logging import addLoggerProxy
+
+    md, d = fmu
+    log = []
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: log.append(msg.decode()))
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    s = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=d,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="jump",
+    )
+    s.instantiate(callbacks=callbacks)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s.setupExperiment(startTime=0.0)
+    s.setBoolean([vr["use_internal_unit"]], [False])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    t = 0.0
+    for _ in range(50):
+        s.setReal([vr["polished_rod_position"]], [float(harmonic(t))])
+        s.doStep(t, 0.01)
+        t += 0.01
+    s.setReal([vr["polished_rod_position"]], [float(harmonic(t)) + 1.0])
+    with pytest.raises(FMICallException):
+        s.doStep(t, 0.01)
+    text = " ".join(log)
+    assert "m/s" in text and "faster than 10 m/s" in text and "t = 0.51" in text, log
+    assert "diverged" not in text
+    s.freeInstance()

@@ -20,7 +20,11 @@ pub struct CardLoading {
 
 impl CardLoading {
     /// Diagnose `card` on `well`.
-    pub fn new(well: &Well, trajectory: &Trajectory, card: &SurfaceCard) -> Result<Self, CardError> {
+    pub fn new(
+        well: &Well,
+        trajectory: &Trajectory,
+        card: &SurfaceCard,
+    ) -> Result<Self, CardError> {
         let d = diagnose(well, trajectory, card, DiagnosticOptions::default())?;
         Ok(Self::from_downhole(d.downhole))
     }

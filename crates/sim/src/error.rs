@@ -33,6 +33,13 @@ pub enum SimError {
         max: usize,
         max_step_s: f64,
     },
+    /// An outside drive asked for a polished-rod speed beyond any pumping unit's.
+    #[error("the polished-rod input moves at {speed_m_per_s:.3} m/s over the step ending at t = {time_s} s, faster than {max} m/s (pumping units reach some 5 m/s): a jump or a unit error in the input signal?")]
+    InputTooFast {
+        time_s: f64,
+        speed_m_per_s: f64,
+        max: f64,
+    },
     /// Bad input found while building the run (e.g. the survey cannot make a trajectory).
     #[error("{0}")]
     Input(#[from] InputError),

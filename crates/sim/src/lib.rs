@@ -96,7 +96,9 @@ pub use result::{
 pub use rodwear_wear::{CriticalDepth, WearResult};
 pub use run::{run, run_with, simulate, AxialCycle};
 pub use setup::{geometry_table, PeriodicCriterion, Progress, SimOptions};
-pub use simulation::{Drive, Outputs, Simulation, MAX_INTERNAL_STEPS_PER_STEP};
+pub use simulation::{
+    Drive, Outputs, Simulation, MAX_INTERNAL_STEPS_PER_STEP, MAX_POLISHED_ROD_SPEED,
+};
 
 pub use rodwear_transverse::stats::{
     CycleTable, MonitorSeries, MonitorTable, NodeStats, Snapshot, SnapshotTable,

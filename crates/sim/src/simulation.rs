@@ -87,6 +87,10 @@ pub struct Simulation {
     initial_grid: Grid,
 }
 
+/// Fastest polished-rod speed an outside drive may ask for, m/s: twice the peak speed of the
+/// fastest beam pumping units (some 5 m/s). A faster input is refused with the step's time.
+pub const MAX_POLISHED_ROD_SPEED: f64 = 10.0;
+
 /// Most internal steps one [`Simulation::step`] may take (about a minute of computing on a
 /// paper-size well); a longer step is refused at once, before any work.
 pub const MAX_INTERNAL_STEPS_PER_STEP: usize = 200_000;
@@ -232,6 +236,15 @@ impl Simulation {
             speed_m_per_s,
         } = drive
         {
+            // The master's slope (not the catch-up speed of `set_drive_line`, which over a
+            // tiny step may be large while the path is smooth).
+            if !(speed_m_per_s.abs() <= MAX_POLISHED_ROD_SPEED) {
+                return Err(SimError::InputTooFast {
+                    time_s: end,
+                    speed_m_per_s,
+                    max: MAX_POLISHED_ROD_SPEED,
+                });
+            }
             self.set_drive_line(end, position_m, speed_m_per_s);
         }
         // Grid points within a billionth of a step of `end` count as reaching it.

@@ -203,6 +203,18 @@ impl Checker<'_> {
         }
     }
 
+    /// Within `lo..=hi` (SI), `why` saying where the bounds come from.
+    pub fn within(&self, v: &Val, lo: f64, hi: f64, shown: &str, why: &str) -> R {
+        self.finite(v)?;
+        if v.si < lo || v.si > hi {
+            return Err(self.err(
+                v,
+                format!("{} is outside {shown}, the range accepted ({why})", v.text),
+            ));
+        }
+        Ok(())
+    }
+
     /// `range` is the interval shown, `ok` the test.
     pub fn in_range(&self, v: &Val, range: &str, ok: bool) -> R {
         if ok && v.si.is_finite() {
@@ -262,12 +274,28 @@ impl Checker<'_> {
                 ),
             ));
         }
-        self.positive(&self.val(&f("density"), r.density, Some(Dimension::Density)))?;
-        self.positive(&self.val(
+        let dens = self.val(&f("density"), r.density, Some(Dimension::Density));
+        self.positive(&dens)?;
+        self.within(
+            &dens,
+            1000.0,
+            20_000.0,
+            "1,000 to 20,000 kg/m3",
+            "fibreglass rods weigh some 2,000 kg/m3, steel 7,850",
+        )?;
+        let e = self.val(
             &f("elastic_modulus"),
             r.elastic_modulus,
             Some(Dimension::Pressure),
-        ))
+        );
+        self.positive(&e)?;
+        self.within(
+            &e,
+            1e9,
+            1e12,
+            "1 to 1,000 GPa",
+            "fibreglass rods have some 50 GPa, steel 210 GPa",
+        )
     }
 
     /// The string: at least one taper, and it fits in the survey.
@@ -377,14 +405,30 @@ impl Checker<'_> {
         self.non_negative(&self.val("pump.intake_pressure", p.intake_pressure, pr))?;
         let fill = self.val("pump.fillage", p.fillage, None);
         self.in_range(&fill, "(0, 1]", fill.si > 0.0 && fill.si <= 1.0)?;
-        self.non_negative(&self.val("pump.friction", p.friction, Some(Dimension::Force)))
+        let fr = self.val("pump.friction", p.friction, Some(Dimension::Force));
+        self.non_negative(&fr)?;
+        self.within(
+            &fr,
+            0.0,
+            1e5,
+            "0 to 100 kN",
+            "plunger friction is some hundreds of lbf, a few kN",
+        )
     }
 
     /// The fluid, and that the string sinks in it.
     pub fn fluid(&self, fl: &Fluid, rods: &[RodTaper]) -> R {
         let fd = self.val("fluid.density", fl.density, Some(Dimension::Density));
         self.positive(&fd)?;
-        self.non_negative(&self.val("fluid.damping", fl.damping, None))?;
+        let damp = self.val("fluid.damping", fl.damping, None);
+        self.non_negative(&damp)?;
+        self.within(
+            &damp,
+            0.0,
+            1.0,
+            "0 to 1",
+            "the damping ratio of the fundamental mode: 1 is critical damping; field values are 0.05 to 0.5",
+        )?;
         if let Some(r) = rods.iter().find(|r| r.density <= fl.density) {
             return Err(self.err(
                 &fd,
@@ -518,11 +562,19 @@ impl Checker<'_> {
                 ),
             ));
         }
-        self.non_negative(&self.val(
+        let mu = self.val(
             "longitudinal.friction_coefficient",
             l.friction_coefficient,
             None,
-        ))?;
+        );
+        self.non_negative(&mu)?;
+        self.within(
+            &mu,
+            0.0,
+            1.0,
+            "0 to 1",
+            "steel on steel in produced fluid is some 0.1 to 0.4",
+        )?;
         self.positive(&self.val(
             "longitudinal.periodic_tolerance",
             l.periodic_tolerance,
@@ -558,11 +610,19 @@ impl Checker<'_> {
         let rest = self.val("transverse.restitution", t.restitution, None);
         self.in_range(&rest, "[0, 1]", (0.0..=1.0).contains(&rest.si))?;
         self.positive(&self.val("transverse.impact_duration", t.impact_duration, time))?;
-        self.non_negative(&self.val(
+        let damp = self.val(
             "transverse.damping",
             t.damping,
             Some(Dimension::DampingPerLength),
-        ))
+        );
+        self.non_negative(&damp)?;
+        self.within(
+            &damp,
+            0.0,
+            1000.0,
+            "0 to 1,000 N*s/m2",
+            "the default is 0.5 N*s/m2; beyond some 1,000 the explicit RK4 step is no longer stable",
+        )
     }
 
     pub fn wear(&self, w: &WearSettings) -> R {

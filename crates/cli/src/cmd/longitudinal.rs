@@ -39,8 +39,8 @@ fn failed(e: LongitudinalError) -> CliError {
 
 pub fn run(args: &Args) -> Result<(), CliError> {
     super::check_out_folder("--out", &args.out)?;
-    if args.cycles == Some(0) {
-        return Err(CliError::Usage("--cycles must be at least 1".into()));
+    if let Some(c) = args.cycles {
+        crate::options::check_cycles(c)?;
     }
     let well = load_well(&args.well)?;
     let trajectory = Trajectory::from_survey(&well.survey)?;

@@ -60,6 +60,7 @@ fn read_failure(e: &std::io::Error) -> String {
         std::io::ErrorKind::IsADirectory => "is a directory, not a file".to_string(),
         std::io::ErrorKind::InvalidData => "not a text file (it is not valid UTF-8)".to_string(),
         std::io::ErrorKind::PermissionDenied => "permission denied: cannot read it".to_string(),
+        std::io::ErrorKind::InvalidInput => e.to_string(),
         _ => format!("cannot read it: {e}"),
     }
 }
@@ -68,7 +69,8 @@ fn read_failure(e: &std::io::Error) -> String {
 /// a relative path without `..`. A well folder is self-contained (it can be copied, archived
 /// and run by a batch anywhere), and a well.toml or a batch override written by someone else
 /// cannot make rodwear read a system file (`/etc/shadow`) into its messages and outputs.
-/// A symbolic link inside the folder is followed: placing it there is the folder owner's act.
+/// A symbolic link inside the folder is followed only while it stays inside the folder
+/// (checked on the resolved path when the file is read, [`parse_well_at`]).
 fn inside_well_folder(
     cx: &Ctx<'_>,
     value: &Spanned<String>,
@@ -150,7 +152,20 @@ pub fn parse_well_at(
         .unwrap_or_else(|| "well".to_string());
     parse_well(text, toml_path, &default_name, |rel| {
         let p = dir.join(rel);
-        let t = std::fs::read_to_string(&p);
+        // A symbolic link in the folder must not lead out of it (a folder from someone else
+        // could link survey.csv to a system file): compare the resolved paths.
+        let outside = match (std::fs::canonicalize(&dir), std::fs::canonicalize(&p)) {
+            (Ok(d), Ok(c)) => !c.starts_with(&d),
+            _ => false,
+        };
+        let t = if outside {
+            Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "is a symbolic link that leads out of the well folder: copy the file into the well folder",
+            ))
+        } else {
+            std::fs::read_to_string(&p)
+        };
         if let Ok(t) = &t {
             on_read(rel, t);
         }
