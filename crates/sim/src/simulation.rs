@@ -238,7 +238,7 @@ impl Simulation {
         {
             // The master's slope (not the catch-up speed of `set_drive_line`, which over a
             // tiny step may be large while the path is smooth).
-            if !(speed_m_per_s.abs() <= MAX_POLISHED_ROD_SPEED) {
+            if speed_m_per_s.is_nan() || speed_m_per_s.abs() > MAX_POLISHED_ROD_SPEED {
                 return Err(SimError::InputTooFast {
                     time_s: end,
                     speed_m_per_s,
