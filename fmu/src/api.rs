@@ -367,7 +367,10 @@ unsafe fn instantiate(
     if given != expected {
         return fail(
             &name,
-            format!("fmi2Instantiate: GUID {given} does not match this binary's GUID {expected}: modelDescription.xml and the library come from different builds"),
+            format!(
+                "fmi2Instantiate: GUID {} does not match this binary's GUID \"{expected}\": modelDescription.xml and the library come from different builds",
+                rodwear_well::error::quote(&given)
+            ),
         );
     }
     let resource_dir = if resource_location.is_null() {

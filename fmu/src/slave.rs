@@ -555,7 +555,7 @@ impl Slave {
             })?;
         if spec.id != VarId::PolishedRodPosition {
             return Err(FmuError::InvalidValue {
-                name: spec.name.into(),
+                name: format!("{function}: the derivative of {}", spec.name),
                 value: value.to_string(),
                 reason: "only the input polished_rod_position takes derivatives",
             });
