@@ -37,6 +37,31 @@ impl From<rodwear_output::atomic::AtomicError> for CliError {
     }
 }
 
+/// The CLI error of a measured card's reading or diagnostic: bad input (exit 2) for what the
+/// user wrote, else a failed run.
+pub(crate) fn card_failed(e: rodwear_card::CardError) -> CliError {
+    use rodwear_card::CardError;
+    match e {
+        CardError::Input(i) => CliError::Input(i),
+        CardError::Longitudinal(rodwear_longitudinal::LongitudinalError::Input(i)) => {
+            CliError::Input(i)
+        }
+        CardError::Io { path, source } => CliError::Input(rodwear_well::InputError::new(
+            &path,
+            format!("cannot read the card: {source}"),
+        )),
+        other => CliError::Failed(other.to_string()),
+    }
+}
+
+/// Read the measured card of `--card` for `well`.
+pub(crate) fn read_card(
+    path: &std::path::Path,
+    well: &rodwear_well::Well,
+) -> Result<rodwear_card::SurfaceCard, CliError> {
+    rodwear_card::read_card(path, &well.unit).map_err(card_failed)
+}
+
 /// The CLI error of a failed simulation: bad input (exit 2) where the cause is something the
 /// user set (the well's files, an option, a time step or node spacing RK4 cannot work with),
 /// else a failed run (exit 1).

@@ -57,6 +57,11 @@ pub struct Args {
     /// Transverse time step, s (default: from the RK4 stability limit).
     #[arg(long, allow_negative_numbers = true)]
     pub time_step: Option<f64>,
+    /// A measured surface card (CSV, docs/formats.md section 9): its diagnostic (the axial
+    /// force along the string computed from the measured position and load) drives the
+    /// transverse models instead of the predictive longitudinal model.
+    #[arg(long, value_name = "FILE")]
+    pub card: Option<PathBuf>,
     /// Also write the Markdown comparison with the seed's tables to this file (--model all).
     #[arg(long)]
     pub paper_comparison: Option<PathBuf>,
@@ -127,6 +132,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }),
         snapshot_times: args.snapshots.clone(),
         monitor_depths: args.monitors.clone(),
+        card: match &args.card {
+            Some(path) => Some(crate::error::read_card(path, &well)?),
+            None => None,
+        },
         ..SimOptions::default()
     };
     let mut results = Vec::new();
@@ -147,7 +156,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let sfx = sfx.unwrap_or_default();
         write_model(&mut out, r, &sfx)?;
     }
-    let summary = SimulateSummary::new(&well.name, &results, comparison.as_ref());
+    let summary = SimulateSummary::new(
+        &well.name,
+        &results,
+        comparison.as_ref(),
+        args.card.as_deref(),
+    );
     let summary = summary
         .to_json()
         .map_err(|e| CliError::Failed(e.to_string()))?;

@@ -104,6 +104,11 @@ pub struct SimulateSummary<'a> {
     pub models: Vec<SimulateModelSummary<'a>>,
     /// Models 2 and 3 against model 1 (with --model all).
     pub comparison: Option<&'a ModelComparison>,
+    /// What drove the transverse models: `"predictive"` (the longitudinal model of the well's
+    /// pumping unit) or `"card diagnostic"` (a measured surface card, `card`).
+    pub axial_loading: &'static str,
+    /// The measured card's file when one drove the run.
+    pub card: Option<String>,
 }
 
 impl<'a> SimulateSummary<'a> {
@@ -111,11 +116,18 @@ impl<'a> SimulateSummary<'a> {
         well: &'a str,
         results: &'a [RunResult],
         comparison: Option<&'a ModelComparison>,
+        card: Option<&std::path::Path>,
     ) -> Self {
         SimulateSummary {
             well,
             models: results.iter().map(SimulateModelSummary::new).collect(),
             comparison,
+            axial_loading: if card.is_some() {
+                "card diagnostic"
+            } else {
+                "predictive"
+            },
+            card: card.map(|p| p.display().to_string()),
         }
     }
 

@@ -1,0 +1,96 @@
+//! `rodwear simulate --card FILE`: a measured card's diagnostic drives the transverse models.
+//! The predictive model's own surface card of a deviated, tapered well, given as the measured
+//! card, must give back the predictive run's wear life and critical depth: the diagnostic
+//! recovers the axial force along the string (to 2 % of the peak, crates/card tests), and the
+//! wear follows it.
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use rodwear_longitudinal::{run_to_periodic, CycleOptions};
+use rodwear_well::{load_well, Trajectory};
+
+fn well() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../wells/s-shaped")
+}
+
+/// The model's surface card, every 5th record, with time, position up from the bottom in m.
+fn write_card(path: &Path) {
+    let w = load_well(&well()).unwrap();
+    let traj = Trajectory::from_survey(&w.survey).unwrap();
+    let cycle = run_to_periodic(&w, &traj, &CycleOptions::from_well(&w)).unwrap();
+    let mut s = String::from("time_s,position_m,load_n\n");
+    for k in (0..cycle.len()).step_by(5) {
+        let (u, prl, _, _) = cycle.snapshot_scalars(k);
+        let t = cycle.times()[k];
+        s.push_str(&format!("{t:.6},{:.6},{prl:.3}\n", cycle.stroke() - u));
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn simulate(out: &Path, card: Option<&Path>) -> serde_json::Value {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rodwear"));
+    cmd.arg("simulate").arg(well()).args(["--cycles", "2", "--out"]).arg(out);
+    if let Some(c) = card {
+        cmd.arg("--card").arg(c);
+    }
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_models_own_card_gives_back_the_models_wear_life() {
+    let dir = tempfile::tempdir().unwrap();
+    let card = dir.path().join("card.csv");
+    write_card(&card);
+    let predicted = simulate(&dir.path().join("model"), None);
+    let measured = simulate(&dir.path().join("card"), Some(&card));
+    assert_eq!(predicted["axial_loading"], "predictive");
+    assert_eq!(measured["axial_loading"], "card diagnostic");
+    assert!(measured["card"].as_str().unwrap().ends_with("card.csv"));
+    let life = |s: &serde_json::Value| s["models"][0]["wear"]["tubing_life_years"].as_f64().unwrap();
+    let md = |s: &serde_json::Value| s["models"][0]["wear"]["critical_md_m"].as_f64().unwrap();
+    let (a, b) = (life(&predicted), life(&measured));
+    println!("tubing life: predictive {a:.4} years, from the card {b:.4} years");
+    // The side load scales with the axial force, which the diagnostic recovers to 2 % of its
+    // peak; the wear rate goes with the side load: 5 % on the life.
+    assert!((b / a - 1.0).abs() < 0.05, "{a} vs {b}");
+    // The same groove: within one rod joint (25 ft).
+    assert!((md(&predicted) - md(&measured)).abs() <= 7.62, "{} vs {}", md(&predicted), md(&measured));
+}
+
+#[test]
+fn a_bad_card_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let card = dir.path().join("card.csv");
+    std::fs::write(&card, "time_s,position_m,load_n\n0,0,1000\n1,1,2000\n").unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .arg("simulate")
+        .arg(well())
+        .arg("--card")
+        .arg(&card)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("card.csv:") && err.contains("20"), "{err}");
+    assert!(!out.exists());
+    let missing = dir.path().join("none.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .arg("simulate")
+        .arg(well())
+        .arg("--card")
+        .arg(&missing)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("none.csv"), "{err}");
+}
