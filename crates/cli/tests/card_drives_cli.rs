@@ -31,7 +31,10 @@ fn write_card(path: &Path) {
 
 fn simulate(out: &Path, card: Option<&Path>) -> serde_json::Value {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_rodwear"));
-    cmd.arg("simulate").arg(well()).args(["--cycles", "2", "--out"]).arg(out);
+    cmd.arg("simulate")
+        .arg(well())
+        .args(["--cycles", "2", "--out"])
+        .arg(out);
     if let Some(c) = card {
         cmd.arg("--card").arg(c);
     }
@@ -50,7 +53,11 @@ fn the_models_own_card_gives_back_the_models_wear_life() {
     assert_eq!(predicted["axial_loading"], "predictive");
     assert_eq!(measured["axial_loading"], "card diagnostic");
     assert!(measured["card"].as_str().unwrap().ends_with("card.csv"));
-    let life = |s: &serde_json::Value| s["models"][0]["wear"]["tubing_life_years"].as_f64().unwrap();
+    let life = |s: &serde_json::Value| {
+        s["models"][0]["wear"]["tubing_life_years"]
+            .as_f64()
+            .unwrap()
+    };
     let md = |s: &serde_json::Value| s["models"][0]["wear"]["critical_md_m"].as_f64().unwrap();
     let (a, b) = (life(&predicted), life(&measured));
     println!("tubing life: predictive {a:.4} years, from the card {b:.4} years");
@@ -58,7 +65,12 @@ fn the_models_own_card_gives_back_the_models_wear_life() {
     // peak; the wear rate goes with the side load: 5 % on the life.
     assert!((b / a - 1.0).abs() < 0.05, "{a} vs {b}");
     // The same groove: within one rod joint (25 ft).
-    assert!((md(&predicted) - md(&measured)).abs() <= 7.62, "{} vs {}", md(&predicted), md(&measured));
+    assert!(
+        (md(&predicted) - md(&measured)).abs() <= 7.62,
+        "{} vs {}",
+        md(&predicted),
+        md(&measured)
+    );
 }
 
 #[test]
@@ -93,4 +105,43 @@ fn a_bad_card_is_refused_before_any_work() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("none.csv"), "{err}");
+}
+
+#[test]
+fn report_with_a_card_says_what_drove_the_wear() {
+    let dir = tempfile::tempdir().unwrap();
+    let card = dir.path().join("card.csv");
+    write_card(&card);
+    let out = dir.path().join("rep");
+    let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .arg("report")
+        .arg(well())
+        .args(["--cycles", "2", "--no-guide-comparison", "--card"])
+        .arg(&card)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["axial_loading"], "card diagnostic");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("driven by the measured surface card"),
+        "headline"
+    );
+    // One card, one well.
+    let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+        .arg("report")
+        .arg(well())
+        .arg(well())
+        .arg("--card")
+        .arg(&card)
+        .arg("--out")
+        .arg(dir.path().join("two"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--card"));
 }

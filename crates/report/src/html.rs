@@ -148,9 +148,16 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         escape(&s.well)
     );
     let _ = writeln!(o, "<h1>Annual wear-life report: {}</h1>", escape(&s.well));
+    let loading = match &s.card {
+        Some(card) => format!(
+            "driven by the measured surface card <code>{}</code> (the axial force along the string from its diagnostic analysis)",
+            escape(card)
+        ),
+        None => "after the periodic state of the longitudinal model".to_string(),
+    };
     let _ = writeln!(
         o,
-        "<p class=\"small\">rodwear {}, transverse model {} of the seed paper, {} simulated pumping cycles after the periodic state of the longitudinal model. Wall loss is shown after {} operating year(s).</p>",
+        "<p class=\"small\">rodwear {}, transverse model {} of the seed paper, {} simulated pumping cycles {loading}. Wall loss is shown after {} operating year(s).</p>",
         env!("CARGO_PKG_VERSION"),
         vi("inputs.transverse_model", s.inputs.transverse_model as usize),
         vi("inputs.simulated_cycles", s.inputs.simulated_cycles as usize),

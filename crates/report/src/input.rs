@@ -54,6 +54,9 @@ pub struct ReportOptions {
     pub year: f64,
     /// Side load per coupling above which guides are recommended, N.
     pub guide_threshold: f64,
+    /// The measured card whose diagnostic drove the transverse models (its file), or None:
+    /// the predictive longitudinal model did.
+    pub card: Option<std::path::PathBuf>,
 }
 
 /// One simulated configuration (the well as given, or with guides).

@@ -47,6 +47,9 @@ pub struct PipelineOptions {
     pub model: Option<TransverseModel>,
     /// Samples per cycle of the contact map. Default 400 (plenty for a 120-column plot).
     pub map_samples_per_cycle: usize,
+    /// A measured surface card: its diagnostic drives the transverse models (both runs)
+    /// instead of the predictive longitudinal model. Default None.
+    pub card: Option<rodwear_card::SurfaceCard>,
 }
 
 impl Default for PipelineOptions {
@@ -58,6 +61,7 @@ impl Default for PipelineOptions {
             compare_guides: true,
             model: None,
             map_samples_per_cycle: 400,
+            card: None,
         }
     }
 }
@@ -123,6 +127,7 @@ fn simulate(
         cycles: opts.cycles,
         map_samples_per_cycle: opts.map_samples_per_cycle,
         wear: true,
+        card: opts.card.clone(),
         ..SimOptions::default()
     };
     let mut last_phase = "longitudinal";
@@ -241,6 +246,7 @@ pub fn prepare(
         options: ReportOptions {
             year: opts.year,
             guide_threshold: threshold,
+            card: opts.card.as_ref().map(|c| c.source.clone()),
         },
         trajectory,
         run,

@@ -131,6 +131,11 @@ pub struct WithGuides {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     pub well: String,
+    /// What drove the transverse models: `"predictive"` (the longitudinal model of the well's
+    /// pumping unit) or `"card diagnostic"` (the measured card `card`).
+    pub axial_loading: &'static str,
+    /// The measured card's file when one drove the run.
+    pub card: Option<String>,
     /// Operating years the wall loss refers to.
     pub year: f64,
     /// Years until the first groove reaches the allowed wall loss (null: no wear).
@@ -260,6 +265,12 @@ pub fn summarize(input: &ReportInput) -> Summary {
     let s = &well.wear;
     Summary {
         well: well.name.clone(),
+        axial_loading: if input.options.card.is_some() {
+            "card diagnostic"
+        } else {
+            "predictive"
+        },
+        card: input.options.card.as_ref().map(|p| p.display().to_string()),
         year,
         tubing_life_years: wear.tubing_life_years.map(r),
         critical_md_m: crit.map(|c| r(c.md)),

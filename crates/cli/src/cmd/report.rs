@@ -37,6 +37,10 @@ pub struct Args {
     /// Transverse model 1, 2 or 3 (default: the well's).
     #[arg(long, allow_negative_numbers = true)]
     pub model: Option<crate::options::Model>,
+    /// A measured surface card of the well (one WELL only; CSV, docs/formats.md section 9):
+    /// its diagnostic drives the wear model instead of the predictive longitudinal model.
+    #[arg(long, value_name = "FILE")]
+    pub card: Option<PathBuf>,
 }
 
 /// Progress of one well on stderr through the shared reporter: a bar per phase on a terminal,
@@ -109,20 +113,31 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 .map_err(|e| CliError::Usage(format!("--guide-threshold: {e}")))?,
         ),
     };
-    let opts = PipelineOptions {
-        cycles: args.cycles,
-        year: args.year,
-        guide_threshold,
-        compare_guides: !args.no_guide_comparison,
-        model,
-        ..PipelineOptions::default()
-    };
+    if args.card.is_some() && args.wells.len() != 1 {
+        return Err(CliError::Usage(format!(
+            "--card: a measured card belongs to one well; {} wells given",
+            args.wells.len()
+        )));
+    }
     // Read every well first: a bad one stops everything before any simulation.
     let wells = args
         .wells
         .iter()
         .map(|p| rodwear_well::load_well(p))
         .collect::<Result<Vec<_>, _>>()?;
+    let card = match (&args.card, wells.first()) {
+        (Some(path), Some(well)) => Some(crate::error::read_card(path, well)?),
+        _ => None,
+    };
+    let opts = PipelineOptions {
+        cycles: args.cycles,
+        year: args.year,
+        guide_threshold,
+        compare_guides: !args.no_guide_comparison,
+        model,
+        card,
+        ..PipelineOptions::default()
+    };
     let several = wells.len() > 1;
     if several {
         let mut names: Vec<&str> = wells.iter().map(|w| w.name.as_str()).collect();

@@ -152,6 +152,7 @@ pub fn mock_input(with_guides: bool) -> ReportInput {
     let options = ReportOptions {
         year: 1.0,
         guide_threshold: well.wear.guide_threshold,
+        card: None,
     };
     let loads = side_load_per_coupling(&wear);
     let recommendation = recommend(&well, &loads, options.guide_threshold);
