@@ -45,6 +45,7 @@
 
 use std::path::{Path, PathBuf};
 
+use rodwear_well::error::{quote, read_failure};
 use rodwear_well::units::{FOOT, GRAVITY, INCH, LBF};
 use rodwear_well::{InputError, PumpingUnit, Well};
 use serde::Serialize;
@@ -63,6 +64,16 @@ pub const CLOSURE_TOLERANCE: f64 = 0.1;
 pub const PERIOD_TOLERANCE: f64 = 0.2;
 /// Largest relative difference between the card's stroke and the well's unit stroke: 0.2.
 pub const STROKE_TOLERANCE: f64 = 0.2;
+/// Largest polished-rod load magnitude accepted: 10 MN (about 2.25 Mlbf), some ten times the
+/// largest unit's rating; more is a unit mix-up or a broken cell, not a load.
+pub const MAX_LOAD_N: f64 = 1.0e7;
+/// Largest position magnitude and stroke accepted: 50 m (the longest units stroke about
+/// 10 m).
+pub const MAX_POSITION_M: f64 = 50.0;
+/// Hysteresis band of the cycle count, as fractions of the stroke above its bottom: the
+/// position counts as having risen through mid-stroke when it goes from below 0.3 to above
+/// 0.7 of the stroke (so that noise about mid-stroke is not counted as a new upstroke).
+const CYCLE_BAND: (f64, f64) = (0.3, 0.7);
 
 /// Where the card's positions are measured from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -135,10 +146,8 @@ pub(crate) fn range(v: &[f64]) -> (f64, f64) {
 
 /// Read and check a card file against the well's unit.
 pub fn read_card(path: &Path, unit: &PumpingUnit) -> Result<SurfaceCard, CardError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CardError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CardError::Input(InputError::new(path, read_failure(&e))))?;
     Ok(parse_card(&text, path, unit)?)
 }
 
@@ -171,7 +180,7 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
                                     path,
                                     line,
                                     "position_from",
-                                    format!("must be \"bottom\" or \"top\", got \"{other}\""),
+                                    format!("must be \"bottom\" or \"top\", got {}", quote(other)),
                                 ))
                             }
                         };
@@ -196,22 +205,37 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
         )
     })?;
     let (mut tcol, mut pcol, mut lcol) = (None, None, None);
+    // A second column of a quantity already given: refused, naming both columns.
+    let duplicate = |first: &Option<(usize, f64, String)>, raw: &str, what: &str| match first {
+        Some((_, _, name)) => Err(err(
+            path,
+            hline,
+            raw,
+            format!(
+                "columns {} and {} both give the {what}: keep one",
+                quote(name),
+                quote(raw)
+            ),
+        )),
+        None => Ok(()),
+    };
     for (j, raw) in names.iter().enumerate() {
         let lower = raw.to_ascii_lowercase();
-        match lower.as_str() {
-            "time_s" => tcol = Some(j),
-            "position_m" => pcol = Some((j, 1.0, raw.clone())),
-            "position_ft" => pcol = Some((j, FOOT, raw.clone())),
-            "position_in" => pcol = Some((j, INCH, raw.clone())),
-            "load_n" => lcol = Some((j, 1.0, raw.clone())),
-            "load_lbf" => lcol = Some((j, LBF, raw.clone())),
+        let (slot, what, factor) = match lower.as_str() {
+            "time_s" => (&mut tcol, "time", 1.0),
+            "position_m" => (&mut pcol, "position", 1.0),
+            "position_ft" => (&mut pcol, "position", FOOT),
+            "position_in" => (&mut pcol, "position", INCH),
+            "load_n" => (&mut lcol, "load", 1.0),
+            "load_lbf" => (&mut lcol, "load", LBF),
             "time" | "position" | "load" => {
                 return Err(err(
                     path,
                     hline,
                     raw,
                     format!(
-                        "column \"{raw}\" has no unit: write it as {}",
+                        "column {} has no unit: write it as {}",
+                        quote(raw),
                         match lower.as_str() {
                             "time" => "time_s",
                             "position" => "position_in, position_ft or position_m",
@@ -224,12 +248,15 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
                 return Err(err(
                     path,
                     hline,
-                    raw,
-                    format!("unknown column \"{raw}\" (accepted: position_in|position_ft|position_m, load_lbf|load_n, time_s)"),
+                    &format!("column {}", j + 1),
+                    format!("unknown column {} (accepted: position_in|position_ft|position_m, load_lbf|load_n, time_s)", quote(raw)),
                 ))
             }
-        }
+        };
+        duplicate(slot, raw, what)?;
+        *slot = Some((j, factor, raw.clone()));
     }
+    let tcol = tcol.map(|(j, _, _)| j);
     let (pcol, pf, pname) = pcol.ok_or_else(|| {
         err(
             path,
@@ -267,9 +294,14 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
             let c = cells[col];
             let v: f64 = c
                 .parse()
-                .map_err(|_| err(path, line, name, format!("\"{c}\" is not a number")))?;
+                .map_err(|_| err(path, line, name, format!("{} is not a number", quote(c))))?;
             if !v.is_finite() {
-                return Err(err(path, line, name, format!("{c} is not a finite number")));
+                return Err(err(
+                    path,
+                    line,
+                    name,
+                    format!("{} is not a finite number", quote(c)),
+                ));
             }
             Ok(v)
         };
@@ -287,8 +319,34 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
             }
             time.push(v);
         }
-        pos.push(num(pcol, &pname)? * pf);
-        load.push(num(lcol, &lname)? * lf);
+        let p = num(pcol, &pname)? * pf;
+        if p.abs() > MAX_POSITION_M {
+            return Err(err(
+                path,
+                line,
+                &pname,
+                format!(
+                    "{} is {p:.3e} m, beyond the {MAX_POSITION_M} m a polished-rod position can be: wrong unit or a broken cell?",
+                    quote(cells[pcol])
+                ),
+            ));
+        }
+        let l = num(lcol, &lname)? * lf;
+        if l.abs() > MAX_LOAD_N {
+            return Err(err(
+                path,
+                line,
+                &lname,
+                format!(
+                    "{} is {l:.3e} N, beyond the {:.0} MN ({:.2} Mlbf) a polished-rod load can be: wrong unit or a broken cell?",
+                    quote(cells[lcol]),
+                    MAX_LOAD_N / 1e6,
+                    MAX_LOAD_N / LBF / 1e6
+                ),
+            ));
+        }
+        pos.push(p);
+        load.push(l);
         lines.push(line);
     }
     let n = pos.len();
@@ -305,6 +363,25 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
     let stroke = pmax - pmin;
     if stroke.is_nan() || stroke <= 0.0 {
         return Err(err(path, last_line, &pname, "the position never changes"));
+    }
+    if stroke > MAX_POSITION_M {
+        let imax = pos.iter().position(|&p| p >= pmax).unwrap_or(n - 1);
+        return Err(err(
+            path,
+            lines[imax.min(n - 1)],
+            &pname,
+            format!("card stroke {stroke:.3} m is beyond the {MAX_POSITION_M} m a unit can stroke"),
+        ));
+    }
+    if let Some((count, second)) = extra_cycles(&pos, pmin, stroke) {
+        return Err(err(
+            path,
+            lines[second],
+            &pname,
+            format!(
+                "holds {count} cycles (the position rises through mid-stroke {count} times; the 2nd upstroke starts at this line): give exactly one"
+            ),
+        ));
     }
     let closure = (pos[n - 1] - pos[0]).abs();
     if closure > CLOSURE_TOLERANCE * stroke {
@@ -399,6 +476,44 @@ pub fn parse_card(text: &str, path: &Path, unit: &PumpingUnit) -> Result<Surface
         lines: lines[..keep].to_vec(),
         placement,
     })
+}
+
+/// The number of upstrokes of a card and the index of the sample where the 2nd starts, when
+/// there is more than one: an upstroke is the position rising from below
+/// `CYCLE_BAND.0` to above `CYCLE_BAND.1` of the stroke (through mid-stroke), and it starts at
+/// its lowest sample since the position was last above the upper band (the first of equal
+/// lowest ones).
+fn extra_cycles(pos: &[f64], pmin: f64, stroke: f64) -> Option<(usize, usize)> {
+    let lo = pmin + CYCLE_BAND.0 * stroke;
+    let hi = pmin + CYCLE_BAND.1 * stroke;
+    // None until the position first leaves the band; then whether it is low.
+    let mut low: Option<bool> = None;
+    // Lowest sample since the position was last high.
+    let mut bottom: Option<usize> = None;
+    let mut count = 0;
+    let mut second = None;
+    for (k, &p) in pos.iter().enumerate() {
+        if p < lo {
+            low = Some(true);
+        }
+        if low != Some(false) && bottom.is_none_or(|b| p < pos[b]) {
+            bottom = Some(k);
+        }
+        if p > hi {
+            if low == Some(true) {
+                count += 1;
+                if count == 2 {
+                    second = bottom;
+                }
+            }
+            low = Some(false);
+            bottom = None;
+        }
+    }
+    match (count, second) {
+        (c, Some(s)) if c > 1 => Some((c, s)),
+        _ => None,
+    }
 }
 
 /// Weights of the rod string, N.

@@ -136,10 +136,170 @@ fn unitless_and_unknown_columns() {
     check(parse(&text).unwrap_err(), 2, "position", "has no unit");
     let text =
         card_text(50, STROKE_IN, false).replace("position_in,load_lbf", "position_in,load_kg");
-    check(parse(&text).unwrap_err(), 2, "load_kg", "unknown column");
+    check(
+        parse(&text).unwrap_err(),
+        2,
+        "column 2",
+        "unknown column \"load_kg\"",
+    );
     let text =
         card_text(50, STROKE_IN, false).replace("position_in,load_lbf", "position_in,time_s2");
-    check(parse(&text).unwrap_err(), 2, "time_s2", "unknown column");
+    check(
+        parse(&text).unwrap_err(),
+        2,
+        "column 2",
+        "unknown column \"time_s2\"",
+    );
+}
+
+/// The samples of `card_text` written twice (the second copy's sample k on line n + k + 3).
+fn twice(n: usize, with_time: bool) -> String {
+    let one = card_text(n, STROKE_IN, with_time);
+    let mut s = one.clone();
+    for l in one.lines().skip(2) {
+        if with_time {
+            let (t, rest) = l.split_once(',').unwrap();
+            s.push_str(&format!("{},{rest}\n", 10.0 + t.parse::<f64>().unwrap()));
+        } else {
+            s.push_str(&format!("{l}\n"));
+        }
+    }
+    s
+}
+
+#[test]
+fn two_cycles_refused() {
+    // Without time: 400 samples would be squeezed into one period. The second copy starts at
+    // the bottom of the stroke, sample 200, line 203.
+    let e = parse(&twice(200, false)).unwrap_err();
+    check(e, 203, "position_in", "holds 2 cycles");
+    // With time spanning two periods: the same error, before the period check.
+    let e = parse(&twice(100, true)).unwrap_err();
+    check(e, 103, "position_in", "give exactly one");
+    // Three cycles.
+    let one = card_text(100, STROKE_IN, false);
+    let body: String = one.lines().skip(2).map(|l| format!("{l}\n")).collect();
+    let text = format!("{one}{body}{body}");
+    check(
+        parse(&text).unwrap_err(),
+        103,
+        "position_in",
+        "holds 3 cycles",
+    );
+    // One cycle starting anywhere (here mid-upstroke) is still one, and noise about
+    // mid-stroke is no new upstroke.
+    let text = card_text(200, STROKE_IN, false);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[2..].rotate_left(50);
+    assert!(parse(&lines.join("\n")).is_ok());
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mid = 0.5 * STROKE_IN;
+    lines[52] = format!("{},10000", mid + 0.05 * STROKE_IN);
+    lines[53] = format!("{},10000", mid - 0.05 * STROKE_IN);
+    lines[54] = format!("{},10000", mid + 0.05 * STROKE_IN);
+    assert!(parse(&lines.join("\n")).is_ok());
+}
+
+#[test]
+fn duplicate_quantities_refused() {
+    let text = card_text(50, STROKE_IN, false);
+    let with = |header: &str, extra: &str| -> String {
+        text.replace("position_in,load_lbf", header)
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                if i >= 2 {
+                    format!("{l},{extra}\n")
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect()
+    };
+    let e = parse(&with("position_in,load_lbf,position_m", "0.1")).unwrap_err();
+    check(
+        e,
+        2,
+        "position_m",
+        "columns \"position_in\" and \"position_m\" both give the position",
+    );
+    let e = parse(&with("position_in,load_lbf,load_n", "1")).unwrap_err();
+    check(e, 2, "load_n", "\"load_lbf\" and \"load_n\"");
+    let e = parse(&with("position_in,load_lbf,LOAD_LBF", "1")).unwrap_err();
+    check(e, 2, "LOAD_LBF", "both give the load");
+}
+
+#[test]
+fn physical_bounds() {
+    let text = card_text(100, STROKE_IN, false);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[20] = "3.0,1e30".into();
+    check(
+        parse(&lines.join("\n")).unwrap_err(),
+        21,
+        "load_lbf",
+        "beyond the 10 MN",
+    );
+    lines[20] = "3.0,-2300000".into();
+    check(
+        parse(&lines.join("\n")).unwrap_err(),
+        21,
+        "load_lbf",
+        "beyond the 10 MN",
+    );
+    lines[20] = "3.0,2200000".into();
+    // Within bounds (the diagnostic's business, not the reader's).
+    assert!(parse(&lines.join("\n")).is_ok());
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[30] = "2000,10000".into();
+    check(
+        parse(&lines.join("\n")).unwrap_err(),
+        31,
+        "position_in",
+        "beyond the 50 m",
+    );
+}
+
+#[test]
+fn user_text_is_quoted() {
+    let text = card_text(100, STROKE_IN, false);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[12] = format!("{},10000", "7".repeat(100_000) + "x");
+    let e = parse(&lines.join("\n")).unwrap_err();
+    check(e.clone(), 13, "position_in", "is not a number");
+    assert!(e.to_string().len() < 200, "{}", e.to_string().len());
+    lines[12] = "3\0,10000".into();
+    let e = parse(&lines.join("\n")).unwrap_err();
+    assert!(
+        !e.to_string().contains('\0') && e.message.contains("\"3\\0\""),
+        "{e}"
+    );
+    let text = text.replace("position_in,load_lbf", "position_in,lo\u{1b}[31mad");
+    let e = parse(&text).unwrap_err();
+    assert!(!e.to_string().contains('\u{1b}'), "{e}");
+    let text = card_text(50, STROKE_IN, false).replace("# test card", "# position_from = \"t\0p\"");
+    let e = parse(&text).unwrap_err();
+    assert!(!e.to_string().contains('\0'), "{e}");
+}
+
+#[test]
+fn unreadable_files_in_words() {
+    let tmp = std::env::temp_dir().join(format!("rodwear-card-read-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let e = rodwear_card::read_card(&tmp.join("nonexist.csv"), &unit()).unwrap_err();
+    assert!(matches!(e, rodwear_card::CardError::Input(_)), "{e}");
+    assert!(
+        e.to_string().ends_with("nonexist.csv: file not found"),
+        "{e}"
+    );
+    let e = rodwear_card::read_card(&tmp, &unit()).unwrap_err();
+    assert!(matches!(e, rodwear_card::CardError::Input(_)), "{e}");
+    assert!(e.to_string().contains("is a directory"), "{e}");
+    let bad = tmp.join("latin1.csv");
+    std::fs::write(&bad, b"position_in,load_lbf\n\xe9,1\n").unwrap();
+    let e = rodwear_card::read_card(&bad, &unit()).unwrap_err();
+    assert!(e.to_string().contains("not valid UTF-8"), "{e}");
+    std::fs::remove_dir_all(&tmp).unwrap();
 }
 
 #[test]

@@ -86,6 +86,18 @@ pub fn quote(text: &str) -> String {
     out
 }
 
+/// Why a file could not be read, in words (the caller names the path beside it): not found,
+/// a directory, not UTF-8, permission denied, or the OS's reason.
+pub fn read_failure(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "file not found".to_string(),
+        std::io::ErrorKind::IsADirectory => "is a directory, not a file".to_string(),
+        std::io::ErrorKind::InvalidData => "not a text file (it is not valid UTF-8)".to_string(),
+        std::io::ErrorKind::PermissionDenied => "permission denied: cannot read it".to_string(),
+        _ => format!("cannot read it: {e}"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::quote;

@@ -18,6 +18,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::defaults as d;
+use crate::error::read_failure;
 use crate::model::*;
 use crate::{InputError, Survey};
 
@@ -51,17 +52,6 @@ struct RawWell {
     longitudinal: Option<longitudinal::RawLongitudinal>,
     transverse: Option<transverse::RawTransverse>,
     wear: Option<wear::RawWear>,
-}
-
-/// Why a file named in well.toml could not be read, in words (the path is named beside it).
-fn read_failure(e: &std::io::Error) -> String {
-    match e.kind() {
-        std::io::ErrorKind::NotFound => "file not found".to_string(),
-        std::io::ErrorKind::IsADirectory => "is a directory, not a file".to_string(),
-        std::io::ErrorKind::InvalidData => "not a text file (it is not valid UTF-8)".to_string(),
-        std::io::ErrorKind::PermissionDenied => "permission denied: cannot read it".to_string(),
-        _ => format!("cannot read it: {e}"),
-    }
 }
 
 /// A file named in well.toml (`survey`, `unit.position_file`) must lie in the well's folder:
