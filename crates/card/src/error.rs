@@ -12,7 +12,8 @@ pub enum CardError {
     /// The well could not be set up for the rod-string model.
     #[error("{0}")]
     Longitudinal(#[from] LongitudinalError),
-    /// The card file could not be read.
+    /// A file could not be read or written (not produced by [`crate::read_card`], which reports
+    /// an unreadable card as [`CardError::Input`], the reason in words).
     #[error("{path}: {source}")]
     Io {
         path: std::path::PathBuf,

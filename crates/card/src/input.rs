@@ -30,12 +30,19 @@
 //!
 //! # Checks (each an error naming the file, the line and the column)
 //!
-//! * every column known and carrying a unit; position and load present;
-//! * at least [`MIN_SAMPLES`] samples; every value a finite number;
+//! * every column known and carrying a unit, no quantity given twice; position and load
+//!   present;
+//! * at least [`MIN_SAMPLES`] samples; every value a finite number; loads within
+//!   [`MAX_LOAD_N`], positions and the stroke within [`MAX_POSITION_M`];
 //! * time strictly increasing;
-//! * one closed cycle: first and last position within [`CLOSURE_TOLERANCE`] of the stroke,
+//! * one cycle: the position rises through mid-stroke at most once (more is "holds N
+//!   cycles", at the line where the 2nd upstroke starts), with or without time;
+//! * closed: first and last position within [`CLOSURE_TOLERANCE`] of the stroke,
 //!   and (with time) a period within [`PERIOD_TOLERANCE`] of the unit's;
 //! * the stroke (position range) within [`STROKE_TOLERANCE`] of the well's unit stroke.
+//!
+//! A file that cannot be read is an input error too, the reason in words. Every cell and
+//! column name a message echoes goes through [`rodwear_well::error::quote`].
 //!
 //! # Warnings (returned as data, [`card_warnings`])
 //!

@@ -32,7 +32,7 @@ pub use diagnostic::{Diagnostic, DiagnosticOptions, DownholeCard, TaperPropertie
 pub use error::CardError;
 pub use input::{
     card_warnings, parse_card, read_card, string_weights, CardWarning, PositionFrom, StringWeights,
-    SurfaceCard, TimePlacement, MIN_SAMPLES,
+    SurfaceCard, TimePlacement, MAX_LOAD_N, MAX_POSITION_M, MIN_SAMPLES,
 };
 
 use rodwear_well::units::GRAVITY;
