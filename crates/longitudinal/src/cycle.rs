@@ -11,7 +11,7 @@ use rodwear_well::{Trajectory, Well};
 
 use crate::error::LongitudinalError;
 use crate::geometry::AxialGeometryTable;
-use crate::solver::{EnergyTerms, LongitudinalModel, ModelOptions};
+use crate::solver::{AxialSolver, EnergyTerms, LongitudinalModel, ModelOptions};
 use crate::AxialSnapshot;
 
 /// Options of [`run_to_periodic`].
@@ -187,37 +187,170 @@ pub fn run_model_to_periodic(
     mut model: LongitudinalModel,
     opts: &CycleOptions,
 ) -> Result<PeriodicCycle, LongitudinalError> {
+    run_model_to_periodic_mut(&mut model, opts)
+}
+
+/// [`run_model_to_periodic`] on a model the caller keeps: it is left in the state at the
+/// end of the recorded cycle (the top of the stroke, time = cycles run x period), from
+/// which another run starts warm.
+pub fn run_model_to_periodic_mut(
+    model: &mut LongitudinalModel,
+    opts: &CycleOptions,
+) -> Result<PeriodicCycle, LongitudinalError> {
+    let grid = RecordGrid::new(model, opts);
     let period = model.motion().period();
     let stroke = model.motion().stroke();
-    let interval = if opts.record_interval > 0.0 {
-        opts.record_interval
-    } else {
-        0.005
-    };
-    let n_rec = (period / interval).ceil().max(2.0) as usize;
-    let per_record = ((period / n_rec as f64) / model.max_time_step())
-        .ceil()
-        .max(1.0) as usize;
-    let h = period / (n_rec * per_record) as f64;
+    let n_rec = grid.n_rec;
     let n_nodes = model.solver().grid().len();
     let x = model.solver().grid().x.clone();
-    let total = opts.fixed_cycles.unwrap_or(opts.max_cycles).max(1);
 
-    let mut times = Vec::with_capacity(n_rec);
     let mut pr_pos = vec![0.0; n_rec];
     let mut pr_vel = vec![0.0; n_rec];
-    let mut prl = vec![0.0; n_rec];
-    let mut prl_prev = vec![0.0; n_rec];
     let mut pump_pos = vec![0.0; n_rec];
     let mut pump_load = vec![0.0; n_rec];
     let mut tf = vec![0.0; n_rec * n_nodes];
     let mut ef = vec![0.0; n_rec * n_nodes];
     let mut disp = vec![0.0; n_rec * n_nodes];
     let mut vel = vec![0.0; n_rec * n_nodes];
-    for k in 0..n_rec {
-        times.push(period * k as f64 / n_rec as f64);
+    let outcome = drive(model, opts, &grid, |k, solver| {
+        let snap = solver.snapshot();
+        pr_pos[k] = snap.polished_rod_position;
+        pr_vel[k] = snap.polished_rod_velocity;
+        pump_pos[k] = snap.pump_position;
+        pump_load[k] = snap.pump_load;
+        let r = k * n_nodes..(k + 1) * n_nodes;
+        tf[r.clone()].copy_from_slice(&snap.true_force);
+        ef[r.clone()].copy_from_slice(&snap.effective_force);
+        disp[r.clone()].copy_from_slice(&snap.displacement);
+        vel[r].copy_from_slice(&snap.velocity);
+        snap.polished_rod_load
+    })?;
+    // Pump position from the top of the recorded cycle.
+    let top = pump_pos.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    pump_pos.iter_mut().for_each(|p| *p -= top);
+    Ok(PeriodicCycle {
+        period,
+        stroke,
+        times: grid.times(period),
+        x,
+        polished_rod_position: pr_pos,
+        polished_rod_velocity: pr_vel,
+        polished_rod_load: outcome.prl,
+        pump_position: pump_pos,
+        pump_load,
+        true_force: tf,
+        effective_force: ef,
+        displacement: disp,
+        velocity: vel,
+        cycles_run: outcome.cycles_run,
+        converged: outcome.converged,
+        last_change: outcome.last_change,
+        energy: outcome.energy,
+        time_step: grid.h,
+        delivered_travel: outcome.delivered,
+    })
+}
+
+/// The surface card of one periodic cycle alone (what a card fit compares), on the record
+/// grid of [`run_model_to_periodic`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceCycle {
+    /// Period, s.
+    pub period: f64,
+    /// Record times from the top of the stroke, s (uniform, `period / len` apart).
+    pub times: Vec<f64>,
+    /// Polished-rod position, m, positive down from the top of the stroke.
+    pub polished_rod_position: Vec<f64>,
+    /// Polished-rod load, N.
+    pub polished_rod_load: Vec<f64>,
+    pub cycles_run: u32,
+    pub converged: bool,
+    pub last_change: f64,
+}
+
+/// [`run_model_to_periodic_mut`] recording the surface card only: the same steps, the same
+/// periodicity criterion and the same polished-rod loads bit for bit
+/// ([`crate::AxialSolver::polished_rod_load`]), without the forces along the string at
+/// every record. The model is left at the end of the recorded cycle (warm start).
+pub fn run_model_to_periodic_surface(
+    model: &mut LongitudinalModel,
+    opts: &CycleOptions,
+) -> Result<SurfaceCycle, LongitudinalError> {
+    let grid = RecordGrid::new(model, opts);
+    let period = model.motion().period();
+    let mut pos = vec![0.0; grid.n_rec];
+    let outcome = drive(model, opts, &grid, |k, solver| {
+        pos[k] = solver.displacement()[0];
+        solver.polished_rod_load()
+    })?;
+    Ok(SurfaceCycle {
+        period,
+        times: grid.times(period),
+        polished_rod_position: pos,
+        polished_rod_load: outcome.prl,
+        cycles_run: outcome.cycles_run,
+        converged: outcome.converged,
+        last_change: outcome.last_change,
+    })
+}
+
+/// The record grid of a cycle: `n_rec` records, `per_record` steps of `h` each.
+struct RecordGrid {
+    n_rec: usize,
+    per_record: usize,
+    h: f64,
+}
+
+impl RecordGrid {
+    fn new(model: &LongitudinalModel, opts: &CycleOptions) -> Self {
+        let period = model.motion().period();
+        let interval = if opts.record_interval > 0.0 {
+            opts.record_interval
+        } else {
+            0.005
+        };
+        let n_rec = (period / interval).ceil().max(2.0) as usize;
+        let per_record = ((period / n_rec as f64) / model.max_time_step())
+            .ceil()
+            .max(1.0) as usize;
+        let h = period / (n_rec * per_record) as f64;
+        RecordGrid {
+            n_rec,
+            per_record,
+            h,
+        }
     }
 
+    fn times(&self, period: f64) -> Vec<f64> {
+        (0..self.n_rec)
+            .map(|k| period * k as f64 / self.n_rec as f64)
+            .collect()
+    }
+}
+
+/// What [`drive`] returns: the last cycle's polished-rod loads and the cycle bookkeeping.
+struct DriveOutcome {
+    prl: Vec<f64>,
+    cycles_run: u32,
+    converged: bool,
+    last_change: f64,
+    energy: EnergyBalance,
+    delivered: f64,
+}
+
+/// Cycles until periodic; `record(k, solver)` is called at each record k of every cycle
+/// and returns the polished-rod load there (the periodicity criterion's quantity).
+fn drive(
+    model: &mut LongitudinalModel,
+    opts: &CycleOptions,
+    grid: &RecordGrid,
+    mut record: impl FnMut(usize, &AxialSolver) -> f64,
+) -> Result<DriveOutcome, LongitudinalError> {
+    let period = model.motion().period();
+    let (n_rec, per_record, h) = (grid.n_rec, grid.per_record, grid.h);
+    let total = opts.fixed_cycles.unwrap_or(opts.max_cycles).max(1);
+    let mut prl = vec![0.0; n_rec];
+    let mut prl_prev = vec![0.0; n_rec];
     let mut converged = false;
     let mut last_change = f64::INFINITY;
     let mut cycles_run = 0;
@@ -230,17 +363,7 @@ pub fn run_model_to_periodic(
         let e_start = model.solver().stored_energy();
         let delivered_start = model.solver().pump().delivered_travel;
         for k in 0..n_rec {
-            let snap = model.solver().snapshot();
-            pr_pos[k] = snap.polished_rod_position;
-            pr_vel[k] = snap.polished_rod_velocity;
-            prl[k] = snap.polished_rod_load;
-            pump_pos[k] = snap.pump_position;
-            pump_load[k] = snap.pump_load;
-            let r = k * n_nodes..(k + 1) * n_nodes;
-            tf[r.clone()].copy_from_slice(&snap.true_force);
-            ef[r.clone()].copy_from_slice(&snap.effective_force);
-            disp[r.clone()].copy_from_slice(&snap.displacement);
-            vel[r].copy_from_slice(&snap.velocity);
+            prl[k] = record(k, model.solver());
             for s in 0..per_record {
                 // Exact times on the record grid (no drift of the clock).
                 let t_next = t_start + h * (k * per_record + s + 1) as f64;
@@ -272,29 +395,13 @@ pub fn run_model_to_periodic(
         }
         prl_prev.copy_from_slice(&prl);
     }
-    // Pump position from the top of the recorded cycle.
-    let top = pump_pos.iter().fold(f64::INFINITY, |m, v| m.min(*v));
-    pump_pos.iter_mut().for_each(|p| *p -= top);
-    Ok(PeriodicCycle {
-        period,
-        stroke,
-        times,
-        x,
-        polished_rod_position: pr_pos,
-        polished_rod_velocity: pr_vel,
-        polished_rod_load: prl,
-        pump_position: pump_pos,
-        pump_load,
-        true_force: tf,
-        effective_force: ef,
-        displacement: disp,
-        velocity: vel,
+    Ok(DriveOutcome {
+        prl,
         cycles_run,
         converged,
         last_change,
         energy,
-        time_step: h,
-        delivered_travel: delivered,
+        delivered,
     })
 }
 

@@ -70,8 +70,9 @@ pub mod rod;
 pub mod solver;
 
 pub use cycle::{
-    run_model_to_periodic, run_to_periodic, run_to_periodic_with_geometry, static_effective_force,
-    AxialEnvelope, CycleOptions, EnergyBalance, PeriodicCycle,
+    run_model_to_periodic, run_model_to_periodic_mut, run_model_to_periodic_surface,
+    run_to_periodic, run_to_periodic_with_geometry, static_effective_force, AxialEnvelope,
+    CycleOptions, EnergyBalance, PeriodicCycle, SurfaceCycle,
 };
 pub use error::LongitudinalError;
 pub use geometry::{AxialGeometryTable, LocalGeometry};

@@ -31,6 +31,13 @@
 //!   one-way travel time sum L_j / a_j. For a uniform rod `c = pi D a / L = 2 D omega_1`
 //!   (omega_1 = pi a / (2L), the fixed-free fundamental): D is the damping ratio of the
 //!   fundamental mode. (Mass-proportional damping: every mode decays as exp(-c t / 2).)
+//!   Field practice damps the upstroke and the downstroke differently: D is
+//!   `fluid.damping_up` while the polished rod moves up (its velocity negative, positions
+//!   positive down) and `fluid.damping_down` while it moves down or rests, each defaulting
+//!   to `fluid.damping` ([`SolverParams::damping_rate`]). The direction of a step is the
+//!   polished rod's mid-step velocity and sets c for the whole string in that step (one
+//!   rate per instant, as the field's "upstroke / downstroke damping" means); with both
+//!   equal to `damping` the scheme is the single-rate one bit for bit.
 //! * Coulomb friction `mu N` opposing the rod velocity, regularised as
 //!   `s(v) = v / (|v| + v_eps)` (v_eps default 5 mm/s, [`ModelOptions::friction_velocity`])
 //!   and treated implicitly (see below), so it never destabilises the explicit scheme and never
@@ -103,8 +110,11 @@ pub struct SolverParams {
     pub fluid_density: f64,
     /// Wellhead (tubing-head) pressure, Pa.
     pub wellhead_pressure: f64,
-    /// Viscous damping rate c, 1/s (force c m u_t per metre).
-    pub damping_rate: f64,
+    /// Viscous damping rate c of the upstroke (polished rod moving up, its velocity
+    /// negative), 1/s (force c m u_t per metre).
+    pub damping_rate_up: f64,
+    /// Viscous damping rate c of the downstroke (polished rod moving down or at rest), 1/s.
+    pub damping_rate_down: f64,
     /// Rod-tubing Coulomb friction coefficient mu.
     pub friction_coefficient: f64,
     /// Regularisation velocity v_eps, m/s.
@@ -112,6 +122,20 @@ pub struct SolverParams {
     /// Polished-rod stroke S of eq. (16), m.
     pub stroke: f64,
     pub pump: PumpParams,
+}
+
+impl SolverParams {
+    /// The damping rate for the stroke direction given by the polished-rod velocity
+    /// (m/s, positive down): [`Self::damping_rate_up`] when it is negative (upstroke),
+    /// [`Self::damping_rate_down`] otherwise, 1/s.
+    #[inline]
+    pub fn damping_rate(&self, polished_rod_velocity: f64) -> f64 {
+        if polished_rod_velocity < 0.0 {
+            self.damping_rate_up
+        } else {
+            self.damping_rate_down
+        }
+    }
 }
 
 /// Energy terms accumulated over a time interval, J. Signs: all positive in normal pumping.
@@ -371,31 +395,76 @@ impl AxialSolver {
                     (false, _) => below,
                     (_, false) => above,
                 };
-                let ell = self.grid.node_length[i];
-                let tz = g.tangent[2];
-                let wb = if tz.abs() > 1e-300 {
-                    wt / tz / ell
-                } else {
-                    // Horizontal: recompute the buoyed weight per metre.
-                    let md = self.md(self.grid.x[i], self.u[i]);
-                    let immersed = (0.5 + md / ell).clamp(0.0, 1.0);
-                    self.params.gravity
-                        * (self.grid.node_mass[i]
-                            - self.params.fluid_density * immersed * self.grid.node_volume[i])
-                        / ell
-                };
-                let t = g.tangent;
-                let k = g.curvature;
-                let q = [
-                    fe * k[0] - wb * tz * t[0],
-                    fe * k[1] - wb * tz * t[1],
-                    fe * k[2] + wb * (1.0 - tz * t[2]),
-                ];
-                f.normal[i] = ell * (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+                f.normal[i] = self.node_side_load(i, fe, wt, &g);
             } else {
                 f.normal[i] = 0.0;
             }
         }
+    }
+
+    /// Soft-string side load of node i, N: `|F_e kappa + w_b g_perp|` per metre times the
+    /// lumped length, with `fe` the node's mean effective force and `wt` its axial weight.
+    #[inline]
+    fn node_side_load(&self, i: usize, fe: f64, wt: f64, g: &LocalGeometry) -> f64 {
+        let ell = self.grid.node_length[i];
+        let tz = g.tangent[2];
+        let wb = if tz.abs() > 1e-300 {
+            wt / tz / ell
+        } else {
+            // Horizontal: recompute the buoyed weight per metre.
+            let md = self.md(self.grid.x[i], self.u[i]);
+            let immersed = (0.5 + md / ell).clamp(0.0, 1.0);
+            self.params.gravity
+                * (self.grid.node_mass[i]
+                    - self.params.fluid_density * immersed * self.grid.node_volume[i])
+                / ell
+        };
+        let t = g.tangent;
+        let k = g.curvature;
+        let q = [
+            fe * k[0] - wb * tz * t[0],
+            fe * k[1] - wb * tz * t[1],
+            fe * k[2] + wb * (1.0 - tz * t[2]),
+        ];
+        ell * (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt()
+    }
+
+    /// The polished-rod load now, N: [`Self::snapshot`]'s `polished_rod_load` bit for bit,
+    /// from the top node and the segment below it only (no other force is evaluated), for
+    /// drivers that record the surface card alone.
+    pub fn polished_rod_load(&self) -> f64 {
+        let pr = self.params;
+        let ft = self.grid.seg_stiffness[0] * (self.u[1] - self.u[0]);
+        let (p_dev, _) = self.segment_pressure(0, 0.5 * (self.u[0] + self.u[1]));
+        let below = ft + p_dev * self.grid.seg_area[0];
+        let (wt, g) = self.node_weight(0, self.u[0]);
+        let net0 = below - 0.0 + wt;
+        let normal0 = if pr.friction_coefficient > 0.0 {
+            self.node_side_load(0, below, wt, &g)
+        } else {
+            0.0
+        };
+        let top_face = below - ft;
+        let v0 = self.velocity_of(0);
+        let m0 = self.grid.node_mass[0];
+        net0 - top_face
+            - m0 * self.a0_last
+            - pr.damping_rate(v0) * m0 * v0
+            - pr.friction_coefficient * normal0 * friction_sign(v0, pr.friction_velocity)
+    }
+
+    /// Replace the dissipation parameters (damping rates of the upstroke and downstroke,
+    /// 1/s, and the rod-tubing friction coefficient), keeping the state: a driver that
+    /// varies them (the card fit) restarts from the last periodic state.
+    pub fn set_dissipation(
+        &mut self,
+        damping_rate_up: f64,
+        damping_rate_down: f64,
+        friction_coefficient: f64,
+    ) {
+        self.params.damping_rate_up = damping_rate_up;
+        self.params.damping_rate_down = damping_rate_down;
+        self.params.friction_coefficient = friction_coefficient;
     }
 
     /// Advance one step `h` with the top node moving to `u0_next` at the end of the step.
@@ -418,7 +487,6 @@ impl AxialSolver {
         let last = n - 1;
         let pr = self.params;
         let eps = pr.friction_velocity;
-        let c = pr.damping_rate;
         let mu = pr.friction_coefficient;
         let chamber = self.pump.load(&pr.pump);
         let mut e = EnergyTerms::default();
@@ -428,6 +496,9 @@ impl AxialSolver {
         let v0m = self.v_half[0];
         let v0p = (u0_next - self.u[0]) / h;
         let w0 = 0.5 * (v0p + v0m);
+        // The stroke direction of this step (the polished rod's mid velocity) picks the
+        // damping rate of the whole string.
+        let c = pr.damping_rate(w0);
         let a0 = (v0p - v0m) / hc;
         let fr0 = mu * self.forces.normal[0] * friction_sign(w0, eps);
         // The clamp pulls on the true force: the solver's pressure on the top face (p_wh
@@ -606,6 +677,18 @@ impl AxialSolver {
             .collect()
     }
 
+    /// Velocity of node i now, m/s: element i of [`Self::velocity`], same arithmetic.
+    fn velocity_of(&self, i: usize) -> f64 {
+        #[allow(clippy::float_cmp)]
+        let uniform = self.h_last == self.h_before;
+        let (a, b) = (self.v_half[i], self.v_half_prev[i]);
+        if self.h_before > 0.0 && !uniform {
+            let r = self.h_last / (self.h_last + self.h_before);
+            return a + (a - b) * r;
+        }
+        1.5 * a - 0.5 * b
+    }
+
     /// The axial state now (forces evaluated at the current displacements).
     pub fn snapshot(&self) -> AxialSnapshot {
         let mut forces = Forces::default();
@@ -619,7 +702,7 @@ impl AxialSolver {
         let prl = f.net[0]
             - f.top_face_pressure_force()
             - m0 * self.a0_last
-            - pr.damping_rate * m0 * v[0]
+            - pr.damping_rate(v[0]) * m0 * v[0]
             - pr.friction_coefficient * f.normal[0] * friction_sign(v[0], pr.friction_velocity);
         let pump_load = self.pump.load(&pr.pump)
             - pr.pump.friction * friction_sign(v[last], pr.friction_velocity);
@@ -720,11 +803,14 @@ pub fn solver_setup(
             format!("must be >= 0, got {}", fluid.density),
         ));
     }
-    if !(fluid.damping.is_finite() && fluid.damping >= 0.0) {
-        return Err(bad(
-            "fluid.damping",
-            format!("must be >= 0, got {}", fluid.damping),
-        ));
+    for (field, d) in [
+        ("fluid.damping", fluid.damping),
+        ("fluid.damping_up", fluid.damping_up()),
+        ("fluid.damping_down", fluid.damping_down()),
+    ] {
+        if !(d.is_finite() && d >= 0.0) {
+            return Err(bad(field, format!("must be >= 0, got {d}")));
+        }
     }
     let mu = well.longitudinal.friction_coefficient;
     if !(mu.is_finite() && mu >= 0.0) {
@@ -752,7 +838,8 @@ pub fn solver_setup(
         gravity: GRAVITY,
         fluid_density: fluid.density,
         wellhead_pressure: p_wh,
-        damping_rate: std::f64::consts::PI * fluid.damping / grid.travel_time,
+        damping_rate_up: std::f64::consts::PI * fluid.damping_up() / grid.travel_time,
+        damping_rate_down: std::f64::consts::PI * fluid.damping_down() / grid.travel_time,
         friction_coefficient: mu,
         friction_velocity: opts.friction_velocity,
         stroke,
@@ -835,6 +922,19 @@ impl LongitudinalModel {
 
     pub fn solver_mut(&mut self) -> &mut AxialSolver {
         &mut self.solver
+    }
+
+    /// Set the damping factors of the upstroke and the downstroke (dimensionless D, as
+    /// `fluid.damping_up` / `fluid.damping_down`: c = pi D / tau exactly as
+    /// [`solver_setup`] computes it) and the rod-tubing friction coefficient, keeping the
+    /// state.
+    pub fn set_dissipation(&mut self, damping_up: f64, damping_down: f64, friction: f64) {
+        let tau = self.solver.grid().travel_time;
+        self.solver.set_dissipation(
+            std::f64::consts::PI * damping_up / tau,
+            std::f64::consts::PI * damping_down / tau,
+            friction,
+        );
     }
 
     /// Advance by `dt` with the polished rod moving linearly to `polished_rod_position_at_end`

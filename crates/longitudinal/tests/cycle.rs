@@ -154,7 +154,7 @@ fn deviation_friction_raises_the_upstroke_load() {
             bottom,
             sign,
             mu,
-            p.damping_rate * v,
+            (if up { p.damping_rate_up } else { p.damping_rate_down }) * v,
             well.unit.stroke * 0.5,
         )
     };

@@ -75,7 +75,8 @@ fn tapered_string_stretches_as_the_sum_of_its_tapers() {
         gravity: G,
         fluid_density: 0.0,
         wellhead_pressure: 0.0,
-        damping_rate: 8.0,
+        damping_rate_up: 8.0,
+        damping_rate_down: 8.0,
         friction_coefficient: 0.0,
         friction_velocity: 0.005,
         stroke: 0.0,
@@ -191,7 +192,7 @@ fn the_well_damping_factor_is_the_fundamental_damping_ratio() {
     let m = LongitudinalModel::with_geometry(&well, paper_geometry(), &ModelOptions::default())
         .unwrap();
     let omega1 = std::f64::consts::PI * wave_speed() / (2.0 * 1305.0);
-    let c = m.solver().params().damping_rate;
+    let c = m.solver().params().damping_rate_down;
     let zeta = c / (2.0 * omega1);
     println!("D = 0.1: c = {c:.5} 1/s, c / (2 omega_1) = {zeta:.6}");
     assert!((zeta - 0.1).abs() < 1e-12);

@@ -160,6 +160,8 @@ pub fn j_shaped() -> Well {
         fluid: Fluid {
             density: 900.0,
             damping: 0.05,
+            damping_up: None,
+            damping_down: None,
         },
         unit: PumpingUnit {
             kind: UnitKind::Harmonic,

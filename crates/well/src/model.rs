@@ -129,6 +129,24 @@ pub struct Fluid {
     /// fundamental fixed-free mode. The longitudinal model applies a force c m u_t per metre
     /// with c = pi D / tau, tau = sum(L_i / a_i) the one-way wave travel time. Default 0.05.
     pub damping: f64,
+    /// Upstroke damping factor (`fluid.damping_up`), used while the polished rod moves up.
+    /// None: [`Self::damping`]. Read it through [`Self::damping_up`].
+    pub damping_up: Option<f64>,
+    /// Downstroke damping factor (`fluid.damping_down`). None: [`Self::damping`]. Read it
+    /// through [`Self::damping_down`].
+    pub damping_down: Option<f64>,
+}
+
+impl Fluid {
+    /// The damping factor of the upstroke: `damping_up`, else `damping`.
+    pub fn damping_up(&self) -> f64 {
+        self.damping_up.unwrap_or(self.damping)
+    }
+
+    /// The damping factor of the downstroke: `damping_down`, else `damping`.
+    pub fn damping_down(&self) -> f64 {
+        self.damping_down.unwrap_or(self.damping)
+    }
 }
 
 /// API 11E geometry of a conventional crank-balanced unit (all lengths m).

@@ -385,6 +385,14 @@ impl Checker<'_> {
         let fd = self.val("fluid.density", fl.density, Some(Dimension::Density));
         self.positive(&fd)?;
         self.non_negative(&self.val("fluid.damping", fl.damping, None))?;
+        for (field, v) in [
+            ("fluid.damping_up", fl.damping_up),
+            ("fluid.damping_down", fl.damping_down),
+        ] {
+            if let Some(v) = v {
+                self.non_negative(&self.val(field, v, None))?;
+            }
+        }
         if let Some(r) = rods.iter().find(|r| r.density <= fl.density) {
             return Err(self.err(
                 &fd,

@@ -14,6 +14,8 @@ use crate::InputError;
 pub(super) struct RawFluid {
     density: Option<Q>,
     damping: Option<Spanned<f64>>,
+    damping_up: Option<Spanned<f64>>,
+    damping_down: Option<Spanned<f64>>,
 }
 
 pub(super) fn parse(
@@ -24,6 +26,8 @@ pub(super) fn parse(
     let no_fluid = RawFluid {
         density: None,
         damping: None,
+        damping_up: None,
+        damping_down: None,
     };
     let rf = raw.unwrap_or(&no_fluid);
     let fl = 1;
@@ -35,9 +39,20 @@ pub(super) fn parse(
         fl,
     )?;
     let fdamp = cx.num_or(&rf.damping, "fluid.damping", d::FLUID_DAMPING, fl)?;
+    // Upstroke / downstroke damping: written, or None (then `damping`).
+    let by_stroke = |v: &Option<Spanned<f64>>, field: &str| -> Result<Option<f64>, InputError> {
+        match v {
+            Some(_) => Ok(Some(cx.num_or(v, field, fdamp.si, fl)?.si)),
+            None => Ok(None),
+        }
+    };
+    let damping_up = by_stroke(&rf.damping_up, "fluid.damping_up")?;
+    let damping_down = by_stroke(&rf.damping_down, "fluid.damping_down")?;
     let fluid = Fluid {
         density: fd.si,
         damping: fdamp.si,
+        damping_up,
+        damping_down,
     };
     cx.checker().fluid(&fluid, rods)?;
     Ok(fluid)
