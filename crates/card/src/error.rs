@@ -28,6 +28,9 @@ pub enum CardError {
         iterations: usize,
         change_n: f64,
     },
+    /// The optimiser of the card fit failed (its own message).
+    #[error("card fit: {0}")]
+    Fit(String),
     /// The downward march produced a non-finite value (the card is inconsistent with the
     /// string, e.g. a unit mix-up).
     #[error("diagnostic diverged at x = {x_m:.1} m, t = {time_s:.3} s: {what}")]

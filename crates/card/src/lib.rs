@@ -7,6 +7,9 @@
 //!   (Everitt & Jennings finite differences; tapers, sinker bars, buoyancy, viscous damping,
 //!   and in deviated wells the Coulomb friction of the soft-string side load, iterated per
 //!   node). The method, the reason for it and the grids are documented there.
+//! * [`fit`]: the predictive model fitted to the card: upstroke and downstroke damping,
+//!   rod-tubing friction and optionally a load-cell offset (Nelder-Mead on the RMS load
+//!   misfit), with the sensitivity, the residual and a well.toml snippet.
 //! * [`analysis`]: gross and net plunger stroke, fluid load, fillage, intake pressure and a
 //!   fluid-pound / gas-interference flag, with the criteria.
 //!
@@ -25,11 +28,13 @@
 pub mod analysis;
 pub mod diagnostic;
 pub mod error;
+pub mod fit;
 pub mod input;
 
 pub use analysis::{analyse_pump_card, PumpCardAnalysis, PumpCondition, PumpData};
 pub use diagnostic::{Diagnostic, DiagnosticOptions, DownholeCard, TaperProperties};
 pub use error::CardError;
+pub use fit::{fit_card, FitOptions, FitResult, ParameterSensitivity};
 pub use input::{
     card_warnings, parse_card, read_card, string_weights, CardWarning, PositionFrom, StringWeights,
     SurfaceCard, TimePlacement, MIN_SAMPLES,

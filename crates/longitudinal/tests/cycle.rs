@@ -154,7 +154,11 @@ fn deviation_friction_raises_the_upstroke_load() {
             bottom,
             sign,
             mu,
-            (if up { p.damping_rate_up } else { p.damping_rate_down }) * v,
+            (if up {
+                p.damping_rate_up
+            } else {
+                p.damping_rate_down
+            }) * v,
             well.unit.stroke * 0.5,
         )
     };

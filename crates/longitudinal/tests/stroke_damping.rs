@@ -57,12 +57,17 @@ fn upstroke_and_downstroke_damping_act_on_their_own_half_of_the_card() {
     };
     let d_down = rms(base.polished_rod_load(), up.polished_rod_load(), 0..n / 2);
     let d_up = rms(base.polished_rod_load(), up.polished_rod_load(), n / 2..n);
-    println!("damping_up 0.05 -> 0.3: load change RMS downstroke {d_down:.0} N, upstroke {d_up:.0} N");
+    println!(
+        "damping_up 0.05 -> 0.3: load change RMS downstroke {d_down:.0} N, upstroke {d_up:.0} N"
+    );
     assert!(d_up > 2.0 * d_down, "{d_up} vs {d_down}");
     let mean_up_change: f64 = (n / 2 + n / 10..n - n / 10)
         .map(|k| up.polished_rod_load()[k] - base.polished_rod_load()[k])
         .sum::<f64>();
-    assert!(mean_up_change > 0.0, "upstroke damping must raise the upstroke load");
+    assert!(
+        mean_up_change > 0.0,
+        "upstroke damping must raise the upstroke load"
+    );
 }
 
 #[test]
@@ -91,7 +96,11 @@ fn surface_only_run_gives_the_full_runs_loads_and_warm_starts() {
         .polished_rod_load
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()));
-    for (a, b) in again.polished_rod_load.iter().zip(&surface.polished_rod_load) {
+    for (a, b) in again
+        .polished_rod_load
+        .iter()
+        .zip(&surface.polished_rod_load)
+    {
         assert!((a - b).abs() < 2.0 * opts.tolerance * scale);
     }
     // Changing the dissipation in place is what a fresh model with those values does.

@@ -1,0 +1,612 @@
+//! Fit of the predictive model to a measured surface card: the upstroke and downstroke
+//! damping factors, the rod-tubing friction coefficient and, optionally, a load-cell offset
+//! that make rodwear's own predictive model (`rodwear_longitudinal`) reproduce the card.
+//!
+//! # Problem
+//!
+//! Parameters p = (D_up, D_down, mu) within [`DAMPING_BOUNDS`] and [`FRICTION_BOUNDS`], and
+//! an offset o (N) when [`FitOptions::fit_offset`]: the load cell reads `true load + o`.
+//! The misfit is the RMS over the card's samples k of the residual
+//!
+//! ```text
+//! r_k = L_k - o - P(t_k + phi; p),     misfit = sqrt(mean_k r_k^2)
+//! ```
+//!
+//! with L_k the measured load, P the polished-rod load of the periodic predictive run
+//! ([`rodwear_longitudinal::run_model_to_periodic_surface`], linear interpolation on its
+//! 5 ms record grid) and phi the model time of the card's first sample.
+//!
+//! # Time placement
+//!
+//! The card's times run from its first sample ([`crate::input`]: from the file's `time_s`,
+//! or uniform over the unit's period). The model runs at the card's period (the unit's
+//! speed set to `1 / card.period`, which is the unit's own speed without a time column) and
+//! its time 0 is the top of the stroke, so the card is placed by the phase phi that best
+//! matches the card's polished-rod position to the unit's motion (least squares over the
+//! samples; a grid of 720 phases, then golden-section refinement). The position is the
+//! kinematic input: it is not fitted, only used to place the loads in time.
+//!
+//! # Method
+//!
+//! Nelder-Mead (argmin) on `x = (ln D_up, ln D_down, mu / 0.2)` (damping spans two
+//! decades; the scaling makes a unit step in each coordinate a comparable change of the
+//! card), started from the well's values clamped to the bounds, initial simplex steps
+//! 0.4 / 0.4 / 0.5 (x 1.5 in damping, 0.1 in mu). Outside the bounds the cost is the misfit
+//! at the nearest point in the bounds plus a penalty growing with the distance. The offset
+//! enters the residual linearly: it is not searched but profiled out, `o = mean_k (L_k -
+//! P_k)` at every evaluation (the exact least-squares offset for the given p).
+//!
+//! Every evaluation is a periodic run, warm-started from the periodic state of the best
+//! evaluation so far (the model is kept between runs and only its damping and friction are
+//! changed, [`rodwear_longitudinal::LongitudinalModel::set_dissipation`]), to the
+//! periodicity tolerance [`FitOptions::periodic_tolerance`] (1e-4, tighter than the
+//! prediction's 1e-3 so that the misfit is smooth enough for the simplex and the finite
+//! differences).
+//!
+//! # Sensitivity
+//!
+//! Around the optimum, per parameter with the others fixed (the offset profiled): central
+//! finite differences of S = misfit^2 give dS/dp and d2S/dp2; reported are d(misfit)/dp
+//! and the change of the parameter that raises the misfit by 1 % of the measured load
+//! range, the positive root of `S'' d^2 / 2 + |S'| d = (rms + 0.01 R)^2 - rms^2`. A large
+//! change means the card says little about that parameter. For the offset,
+//! `S(o) = S(o*) + (o - o*)^2` exactly, so `d = sqrt((rms + 0.01 R)^2 - rms^2)`.
+
+use std::cell::RefCell;
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor, State, TerminationReason};
+use argmin::solver::neldermead::NelderMead;
+use rodwear_longitudinal::{
+    run_model_to_periodic_surface, CycleOptions, LongitudinalModel, ModelOptions,
+    PolishedRodMotion, SurfaceCycle,
+};
+use rodwear_well::{InputError, Trajectory, Well};
+use serde::Serialize;
+
+use crate::input::{range, SurfaceCard};
+use crate::CardError;
+
+/// Bounds of the damping factors D_up and D_down: 0.005 to 1.
+pub const DAMPING_BOUNDS: (f64, f64) = (0.005, 1.0);
+/// Bounds of the rod-tubing friction coefficient: 0 to 0.8.
+pub const FRICTION_BOUNDS: (f64, f64) = (0.0, 0.8);
+/// Scale of the friction coordinate of the search, `x = mu / MU_SCALE`.
+const MU_SCALE: f64 = 0.2;
+
+/// Options of [`fit_card`] (defaults documented per field).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitOptions {
+    /// Fit a load-cell offset too. Default false.
+    pub fit_offset: bool,
+    /// Most Nelder-Mead iterations. Default 150.
+    pub max_iterations: u64,
+    /// Stop when the standard deviation of the simplex's misfits falls below this fraction
+    /// of the measured load range. Default 1e-5.
+    pub tolerance: f64,
+    /// Periodicity tolerance of each predictive run (the relative cycle-to-cycle change of
+    /// the polished-rod load). Default 1e-4.
+    pub periodic_tolerance: f64,
+    /// Most cycles of one predictive run. Default `well.longitudinal.max_cycles`.
+    pub max_cycles: Option<u32>,
+    /// Starting point (D_up, D_down, mu). Default: the well's `fluid.damping_up`,
+    /// `fluid.damping_down` and `longitudinal.friction_coefficient`, clamped to the bounds.
+    pub start: Option<[f64; 3]>,
+    /// Options of the predictive model.
+    pub model: ModelOptions,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            fit_offset: false,
+            max_iterations: 150,
+            tolerance: 1e-5,
+            periodic_tolerance: 1e-4,
+            max_cycles: None,
+            start: None,
+            model: ModelOptions::default(),
+        }
+    }
+}
+
+/// The sensitivity of the misfit to one fitted parameter at the optimum.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParameterSensitivity {
+    /// `damping_up`, `damping_down`, `friction_coefficient` or `offset_n`.
+    pub name: String,
+    /// The fitted value.
+    pub value: f64,
+    /// d(misfit)/d(value) at the optimum, N per unit of the parameter (about 0 at an
+    /// interior optimum; not 0 at a bound).
+    pub d_rms_d_value: f64,
+    /// Change of the value that raises the RMS misfit by 1 % of the measured load range
+    /// (others fixed); None when the misfit does not respond to it.
+    pub change_for_1pct_rms: Option<f64>,
+    /// Whether the value sits on a bound of the search.
+    pub at_bound: bool,
+}
+
+/// The fitted parameters and how well the model then reproduces the card.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitResult {
+    pub damping_up: f64,
+    pub damping_down: f64,
+    pub friction_coefficient: f64,
+    /// Load-cell offset, N (the card reads the true load plus this); None when not fitted.
+    pub offset_n: Option<f64>,
+    /// RMS of the residual at the optimum, N.
+    pub rms_n: f64,
+    /// RMS as a percentage of the measured load range.
+    pub rms_percent_of_range: f64,
+    /// Largest absolute residual, N, and where: the card's time (s) and file line.
+    pub max_error_n: f64,
+    pub max_error_percent_of_range: f64,
+    pub max_error_time_s: f64,
+    pub max_error_line: usize,
+    /// Measured load range (max - min), N.
+    pub load_range_n: f64,
+    /// Model time (from the top of the stroke) of the card's first sample, s.
+    pub phase_s: f64,
+    /// RMS misfit of the polished-rod position after placing the card in time, m.
+    pub position_rms_m: f64,
+    pub sensitivity: Vec<ParameterSensitivity>,
+    /// Nelder-Mead iterations and predictive runs (incl. the sensitivity runs).
+    pub iterations: u64,
+    pub evaluations: usize,
+    /// Model cycles run in all evaluations.
+    pub cycles_run: u64,
+    /// Whether the simplex met the tolerance (false: stopped at the iteration limit).
+    pub converged: bool,
+    /// Whether the predictive run at the optimum met its periodicity tolerance.
+    pub periodic: bool,
+    /// The fitted load at each card sample, N: the model's load plus the offset (what the
+    /// load cell would read), comparable to the measured load.
+    #[serde(skip)]
+    pub fitted_load: Vec<f64>,
+    /// The fitted values as a well.toml snippet.
+    #[serde(skip)]
+    pub well_toml: String,
+}
+
+/// One evaluation's outcome.
+#[derive(Debug, Clone)]
+struct Evaluation {
+    rms: f64,
+    offset: f64,
+    /// Model load at each card sample, N.
+    predicted: Vec<f64>,
+    periodic: bool,
+}
+
+/// Mutable state of the search (the cost function takes `&self`).
+struct SearchState {
+    /// The model at the periodic state of the best evaluation so far (the warm start).
+    best_model: LongitudinalModel,
+    best: Option<([f64; 3], Evaluation)>,
+    evaluations: usize,
+    cycles: u64,
+}
+
+struct Problem<'a> {
+    card: &'a SurfaceCard,
+    /// Model time of each card sample, s.
+    model_times: Vec<f64>,
+    cycle_opts: CycleOptions,
+    fit_offset: bool,
+    load_range: f64,
+    /// A model in its initial state, for a restart after a failed run.
+    fresh: LongitudinalModel,
+    state: RefCell<SearchState>,
+}
+
+fn clamp_params(p: [f64; 3]) -> [f64; 3] {
+    [
+        p[0].clamp(DAMPING_BOUNDS.0, DAMPING_BOUNDS.1),
+        p[1].clamp(DAMPING_BOUNDS.0, DAMPING_BOUNDS.1),
+        p[2].clamp(FRICTION_BOUNDS.0, FRICTION_BOUNDS.1),
+    ]
+}
+
+fn to_search(p: [f64; 3]) -> Vec<f64> {
+    vec![p[0].ln(), p[1].ln(), p[2] / MU_SCALE]
+}
+
+fn from_search(x: &[f64]) -> [f64; 3] {
+    [
+        x.first().copied().unwrap_or(0.0).exp(),
+        x.get(1).copied().unwrap_or(0.0).exp(),
+        x.get(2).copied().unwrap_or(0.0) * MU_SCALE,
+    ]
+}
+
+/// Linear interpolation of a periodic, uniformly recorded series at time t.
+fn periodic_at(values: &[f64], period: f64, t: f64) -> f64 {
+    let n = values.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let r = t.rem_euclid(period) / (period / n as f64);
+    let k = (r.floor() as usize).min(n - 1);
+    let f = (r - k as f64).clamp(0.0, 1.0);
+    values[k] + f * (values[(k + 1) % n] - values[k])
+}
+
+impl Problem<'_> {
+    /// Misfit of the predictive run `cycle` to the card.
+    fn misfit(&self, cycle: &SurfaceCycle) -> (f64, f64, Vec<f64>) {
+        let predicted: Vec<f64> = self
+            .model_times
+            .iter()
+            .map(|&t| periodic_at(&cycle.polished_rod_load, cycle.period, t))
+            .collect();
+        let n = predicted.len().max(1) as f64;
+        let offset = if self.fit_offset {
+            self.card
+                .load
+                .iter()
+                .zip(&predicted)
+                .map(|(l, p)| l - p)
+                .sum::<f64>()
+                / n
+        } else {
+            0.0
+        };
+        let ss: f64 = self
+            .card
+            .load
+            .iter()
+            .zip(&predicted)
+            .map(|(l, p)| (l - offset - p).powi(2))
+            .sum();
+        ((ss / n).sqrt(), offset, predicted)
+    }
+
+    /// One predictive run at p (within the bounds), warm-started from the best state.
+    fn evaluate(&self, p: [f64; 3]) -> Result<Evaluation, CardError> {
+        let mut st = self.state.borrow_mut();
+        st.evaluations += 1;
+        let mut model = st.best_model.clone();
+        model.set_dissipation(p[0], p[1], p[2]);
+        let run = match run_model_to_periodic_surface(&mut model, &self.cycle_opts) {
+            Ok(c) => c,
+            Err(_) => {
+                // The warm state may be what failed: once more from the initial state.
+                model = self.fresh.clone();
+                model.set_dissipation(p[0], p[1], p[2]);
+                run_model_to_periodic_surface(&mut model, &self.cycle_opts)?
+            }
+        };
+        st.cycles += u64::from(run.cycles_run);
+        let (rms, offset, predicted) = self.misfit(&run);
+        let eval = Evaluation {
+            rms,
+            offset,
+            predicted,
+            periodic: run.converged,
+        };
+        let better = st.best.as_ref().is_none_or(|(_, b)| rms < b.rms);
+        if better && rms.is_finite() {
+            st.best = Some((p, eval.clone()));
+            st.best_model = model;
+        }
+        Ok(eval)
+    }
+}
+
+/// The cost function argmin drives: a view of the problem.
+struct Cost<'p, 'a>(&'p Problem<'a>);
+
+impl CostFunction for Cost<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
+        let problem = self.0;
+        let p = from_search(x);
+        let inside = clamp_params(p);
+        let xi = to_search([inside[0], inside[1], inside[2]]);
+        let distance: f64 = x.iter().zip(&xi).map(|(a, b)| (a - b).abs()).sum();
+        let misfit = match problem.evaluate(inside) {
+            Ok(e) => e.rms / problem.load_range,
+            // A run that diverges even from rest: a poor point, not the end of the search.
+            Err(_) => 10.0,
+        };
+        Ok(misfit + distance)
+    }
+}
+
+/// Model time of the card's first sample: the phase that best matches the card's
+/// polished-rod position (down from the top) to the unit's motion, and the RMS position
+/// misfit there.
+fn place_in_time(card: &SurfaceCard, motion: &PolishedRodMotion) -> (f64, f64) {
+    let down = card.displacement_down();
+    let period = motion.period();
+    let cost = |phi: f64| -> f64 {
+        card.time
+            .iter()
+            .zip(&down)
+            .map(|(t, u)| (motion.position(t + phi) - u).powi(2))
+            .sum::<f64>()
+            / down.len().max(1) as f64
+    };
+    let n = 720;
+    let step = period / n as f64;
+    let (mut best, mut best_cost) = (0.0, f64::INFINITY);
+    for j in 0..n {
+        let phi = j as f64 * step;
+        let c = cost(phi);
+        if c < best_cost {
+            best = phi;
+            best_cost = c;
+        }
+    }
+    // Golden section on [best - step, best + step].
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (best - step, best + step);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (cost(c), cost(d));
+    for _ in 0..60 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = cost(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = cost(d);
+        }
+    }
+    let phi = 0.5 * (a + b);
+    let (phi, pc) = if cost(phi) <= best_cost {
+        (phi, cost(phi))
+    } else {
+        (best, best_cost)
+    };
+    (phi.rem_euclid(period), pc.sqrt())
+}
+
+/// Fit the predictive model of `well` along `trajectory` to the measured `card`.
+pub fn fit_card(
+    well: &Well,
+    trajectory: &Trajectory,
+    card: &SurfaceCard,
+    opts: FitOptions,
+) -> Result<FitResult, CardError> {
+    let src = well.toml_path.as_path();
+    if card.len() < 2 || card.load.len() != card.len() || card.position.len() != card.len() {
+        return Err(CardError::Input(InputError::new(
+            &card.source,
+            "the card has fewer than 2 samples or columns of different lengths",
+        )));
+    }
+    if !(card.period.is_finite() && card.period > 0.0) {
+        return Err(CardError::Input(InputError::new(
+            &card.source,
+            format!("the card's period {} s is not positive", card.period),
+        )));
+    }
+    let (lo, hi) = range(&card.load);
+    let load_range = hi - lo;
+    if !(load_range.is_finite() && load_range > 0.0) {
+        return Err(CardError::Input(InputError::new(
+            &card.source,
+            "the card's load never changes: nothing to fit",
+        )));
+    }
+    // The model runs at the card's period.
+    let mut fit_well = well.clone();
+    fit_well.unit.speed = 1.0 / card.period;
+    let motion = PolishedRodMotion::new(&fit_well.unit, src)?;
+    let (phase, position_rms) = place_in_time(card, &motion);
+    let model_times: Vec<f64> = card.time.iter().map(|t| t + phase).collect();
+
+    let start = clamp_params(opts.start.unwrap_or([
+        well.fluid.damping_up(),
+        well.fluid.damping_down(),
+        well.longitudinal.friction_coefficient,
+    ]));
+    fit_well.fluid.damping_up = Some(start[0]);
+    fit_well.fluid.damping_down = Some(start[1]);
+    fit_well.longitudinal.friction_coefficient = start[2];
+    let fresh = LongitudinalModel::with_options(&fit_well, trajectory, &opts.model)?;
+    let mut cycle_opts = CycleOptions::from_well(&fit_well);
+    cycle_opts.model = opts.model.clone();
+    cycle_opts.tolerance = opts.periodic_tolerance.min(cycle_opts.tolerance);
+    if let Some(m) = opts.max_cycles {
+        cycle_opts.max_cycles = m.max(2);
+    }
+    let problem = Problem {
+        card,
+        model_times,
+        cycle_opts,
+        fit_offset: opts.fit_offset,
+        load_range,
+        fresh: fresh.clone(),
+        state: RefCell::new(SearchState {
+            best_model: fresh,
+            best: None,
+            evaluations: 0,
+            cycles: 0,
+        }),
+    };
+    // The start must run: its error is the user's (a well the model cannot run).
+    problem.evaluate(start)?;
+
+    let x0 = to_search(start);
+    let steps = [0.4, 0.4, 0.5];
+    let mut simplex = vec![x0.clone()];
+    for (j, s) in steps.iter().enumerate() {
+        let mut v = x0.clone();
+        // Step into the bounds (a start on the upper bound steps down).
+        let up = from_search(&{
+            let mut t = x0.clone();
+            t[j] += s;
+            t
+        });
+        v[j] += if clamp_params(up) == up { *s } else { -*s };
+        simplex.push(v);
+    }
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(opts.tolerance.max(0.0))
+        .map_err(|e| CardError::Fit(e.to_string()))?;
+    let res = Executor::new(Cost(&problem), solver)
+        .configure(|s| s.max_iters(opts.max_iterations.max(1)))
+        .run()
+        .map_err(|e| CardError::Fit(e.to_string()))?;
+    let iterations = res.state().get_iter();
+    let converged = matches!(
+        res.state().get_termination_reason(),
+        Some(TerminationReason::SolverConverged)
+    );
+
+    let (p_best, best) = problem
+        .state
+        .borrow()
+        .best
+        .clone()
+        .ok_or_else(|| CardError::Fit("no evaluation succeeded".into()))?;
+    let sensitivity = sensitivity(&problem, p_best, &best)?;
+    let st = problem.state.borrow();
+    let (evaluations, cycles_run) = (st.evaluations, st.cycles);
+    drop(st);
+
+    let offset = best.offset;
+    let (mut max_err, mut k_max) = (0.0f64, 0usize);
+    for (k, (l, p)) in card.load.iter().zip(&best.predicted).enumerate() {
+        let e = (l - offset - p).abs();
+        if e > max_err {
+            max_err = e;
+            k_max = k;
+        }
+    }
+    let fitted_load: Vec<f64> = best.predicted.iter().map(|p| p + offset).collect();
+    let mut result = FitResult {
+        damping_up: p_best[0],
+        damping_down: p_best[1],
+        friction_coefficient: p_best[2],
+        offset_n: opts.fit_offset.then_some(offset),
+        rms_n: best.rms,
+        rms_percent_of_range: 100.0 * best.rms / load_range,
+        max_error_n: max_err,
+        max_error_percent_of_range: 100.0 * max_err / load_range,
+        max_error_time_s: card.time.get(k_max).copied().unwrap_or(0.0),
+        max_error_line: card.lines.get(k_max).copied().unwrap_or(0),
+        load_range_n: load_range,
+        phase_s: phase,
+        position_rms_m: position_rms,
+        sensitivity,
+        iterations,
+        evaluations,
+        cycles_run,
+        converged,
+        periodic: best.periodic,
+        fitted_load,
+        well_toml: String::new(),
+    };
+    result.well_toml = well_toml_snippet(&result, card);
+    Ok(result)
+}
+
+/// Finite-difference sensitivity around the optimum (see the module documentation).
+fn sensitivity(
+    problem: &Problem<'_>,
+    p: [f64; 3],
+    best: &Evaluation,
+) -> Result<Vec<ParameterSensitivity>, CardError> {
+    let rms0 = best.rms;
+    let s0 = rms0 * rms0;
+    let target = (rms0 + 0.01 * problem.load_range).powi(2) - s0;
+    let names = ["damping_up", "damping_down", "friction_coefficient"];
+    let bounds = [DAMPING_BOUNDS, DAMPING_BOUNDS, FRICTION_BOUNDS];
+    let mut out = Vec::new();
+    for j in 0..3 {
+        let (lo, hi) = bounds[j];
+        let h = if j < 2 { (0.05 * p[j]).max(1e-3) } else { 0.02 };
+        let at = |v: f64| -> Result<f64, CardError> {
+            let mut q = p;
+            q[j] = v;
+            Ok(problem.evaluate(q)?.rms.powi(2))
+        };
+        // Central differences, one-sided (three points) at a bound.
+        let (g, curv) = if p[j] - h >= lo && p[j] + h <= hi {
+            let (sm, sp) = (at(p[j] - h)?, at(p[j] + h)?);
+            ((sp - sm) / (2.0 * h), (sp - 2.0 * s0 + sm) / (h * h))
+        } else if p[j] - h < lo {
+            let (s1, s2) = (at(p[j] + h)?, at(p[j] + 2.0 * h)?);
+            (
+                (-3.0 * s0 + 4.0 * s1 - s2) / (2.0 * h),
+                (s2 - 2.0 * s1 + s0) / (h * h),
+            )
+        } else {
+            let (s1, s2) = (at(p[j] - h)?, at(p[j] - 2.0 * h)?);
+            (
+                (3.0 * s0 - 4.0 * s1 + s2) / (2.0 * h),
+                (s2 - 2.0 * s1 + s0) / (h * h),
+            )
+        };
+        let ga = g.abs();
+        let change = if curv > 0.0 {
+            Some((-ga + (ga * ga + 2.0 * curv * target).sqrt()) / curv)
+        } else if ga > 0.0 {
+            Some(target / ga)
+        } else {
+            None
+        };
+        let at_bound =
+            (p[j] - lo).abs() <= 1e-9 * (hi - lo) || (hi - p[j]).abs() <= 1e-9 * (hi - lo);
+        out.push(ParameterSensitivity {
+            name: names[j].into(),
+            value: p[j],
+            d_rms_d_value: if rms0 > 0.0 { g / (2.0 * rms0) } else { 0.0 },
+            change_for_1pct_rms: change.filter(|c| c.is_finite()),
+            at_bound,
+        });
+    }
+    if problem.fit_offset {
+        out.push(ParameterSensitivity {
+            name: "offset_n".into(),
+            value: best.offset,
+            d_rms_d_value: 0.0,
+            change_for_1pct_rms: Some(target.max(0.0).sqrt()),
+            at_bound: false,
+        });
+    }
+    Ok(out)
+}
+
+/// Four significant digits, plain decimal.
+fn sig4(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
+/// The fitted values as a well.toml snippet to paste into the well's file.
+pub fn well_toml_snippet(r: &FitResult, card: &SurfaceCard) -> String {
+    let mut s = format!(
+        "# Fitted by `rodwear card --fit` to {} (RMS residual {:.2} % of the {:.0} N load range,\n# largest error {:.0} N).\n",
+        card.source.display(),
+        r.rms_percent_of_range,
+        r.load_range_n,
+        r.max_error_n
+    );
+    s.push_str(&format!(
+        "[fluid]\ndamping_up = {}\ndamping_down = {}\n\n[longitudinal]\nfriction_coefficient = {}\n",
+        sig4(r.damping_up),
+        sig4(r.damping_down),
+        sig4(r.friction_coefficient)
+    ));
+    if let Some(o) = r.offset_n {
+        s.push_str(&format!(
+            "\n# Load-cell offset {o:.0} N: the card reads the true load plus this (not a well.toml\n# key; correct the load cell or subtract it from the card).\n"
+        ));
+    }
+    s
+}
