@@ -103,3 +103,89 @@ fn bad_card_is_an_input_error_with_line_and_column() {
     assert!(err.contains("card.csv:10: load_lbf: "), "{err}");
     assert!(!out.exists(), "no partial output");
 }
+
+/// `--fit-offset`: the model's own card of wells/vertical with upstroke damping 0.12 and
+/// downstroke damping 0.03 (the well says 0.05 for both), a load-cell offset of +500 lbf,
+/// no noise: the fit gives the dampings and the offset back, writes fit.json, fit.toml (a
+/// snippet that is valid TOML with the well.toml keys), fitted_card.csv and the fit in
+/// summary.json.
+#[test]
+fn fit_writes_the_fitted_values_the_snippet_and_the_fitted_card() {
+    let tmp = tempfile::tempdir().unwrap();
+    let card = tmp.path().join("card.csv");
+    let mut well = load_well(&vertical()).unwrap();
+    well.fluid.damping_up = Some(0.12);
+    well.fluid.damping_down = Some(0.03);
+    let traj = Trajectory::from_survey(&well.survey).unwrap();
+    let cycle = run_to_periodic(&well, &traj, &CycleOptions::from_well(&well)).unwrap();
+    let mut s = String::from("position_in,load_lbf\n");
+    for k in (0..cycle.len()).step_by(10) {
+        let (u, prl, _, _) = cycle.snapshot_scalars(k);
+        s.push_str(&format!(
+            "{:.4},{:.3}\n",
+            (cycle.stroke() - u) / INCH,
+            prl / LBF + 500.0
+        ));
+    }
+    fs::write(&card, s).unwrap();
+    let out = tmp.path().join("out");
+    let o = run(&[
+        "card",
+        vertical().to_str().unwrap(),
+        "--card",
+        card.to_str().unwrap(),
+        "--fit-offset",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let fit: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let num = |k: &str| fit[k].as_f64().unwrap_or_else(|| panic!("{k}: {fit}"));
+    println!(
+        "fit: D_up {} D_down {} offset {} N, RMS {} % of range",
+        num("damping_up"),
+        num("damping_down"),
+        num("offset_n"),
+        num("rms_percent_of_range")
+    );
+    assert!((num("damping_up") - 0.12).abs() < 0.012, "{fit}");
+    assert!((num("damping_down") - 0.03).abs() < 0.003, "{fit}");
+    assert!(
+        (num("offset_n") - 500.0 * LBF).abs() < 0.02 * 500.0 * LBF,
+        "{fit}"
+    );
+    assert!(num("rms_percent_of_range") < 0.5, "{fit}");
+    assert!(num("evaluations") > num("iterations"));
+    assert_eq!(fit["fit_offset"], true);
+    assert_eq!(fit["sensitivity"].as_array().unwrap().len(), 4);
+    // The snippet: valid TOML with the well.toml keys and the fitted values.
+    let snippet: toml::Table = fs::read_to_string(out.join("fit.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let d_up = snippet["fluid"]["damping_up"].as_float().unwrap();
+    assert!((d_up - num("damping_up")).abs() < 1e-3 * d_up);
+    assert!(snippet["fluid"]["damping_down"].as_float().is_some());
+    assert!(snippet["longitudinal"]["friction_coefficient"]
+        .as_float()
+        .is_some());
+    // The fitted card: one row per sample, measured load in N, fitted close to it.
+    let csv = fs::read_to_string(out.join("fitted_card.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,position_m,measured_load_n,fitted_load_n"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 200);
+    let range = num("load_range_n");
+    for r in &rows {
+        assert!((r[2] - r[3]).abs() < 0.02 * range, "{r:?}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["fit"]["damping_up"], fit["damping_up"]);
+}

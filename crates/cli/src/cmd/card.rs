@@ -5,12 +5,18 @@
 //! downhole card on the diagnostic's time grid) and `summary.json` (strokes, fluid load,
 //! fillage, intake pressure, the pump condition flag, the load-cell warnings). Warnings are
 //! printed on stderr too.
+//!
+//! With `--fit` (and `--fit-offset`, which implies it) the predictive model is fitted to the
+//! card (`rodwear_card::fit`): `fit.json` (fitted damping up / down, friction, offset,
+//! sensitivity, residual, iterations, evaluations), `fit.toml` (the well.toml snippet),
+//! `fitted_card.csv` (time_s, position_m, measured_load_n, fitted_load_n) and the fit in
+//! `summary.json`.
 
 use std::path::PathBuf;
 
 use rodwear_card::{
-    diagnose, read_card, CardError, CardWarning, DiagnosticOptions, PumpCardAnalysis,
-    StringWeights, TimePlacement,
+    diagnose, fit_card, read_card, CardError, CardWarning, DiagnosticOptions, FitOptions,
+    FitResult, PumpCardAnalysis, StringWeights, TimePlacement,
 };
 use rodwear_output::table::{PumpCardTable, Table};
 use rodwear_well::{load_well, Trajectory};
@@ -29,6 +35,13 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// Fit the predictive model's upstroke / downstroke damping and rod-tubing friction to
+    /// the card (fit.json, fit.toml, fitted_card.csv).
+    #[arg(long)]
+    pub fit: bool,
+    /// Fit a load-cell offset too (implies --fit).
+    #[arg(long)]
+    pub fit_offset: bool,
 }
 
 fn failed(e: CardError) -> CliError {
@@ -56,6 +69,34 @@ struct CardSummary<'a> {
     friction_iterations_max: usize,
     time_points: usize,
     nodes: usize,
+    /// The fit of the predictive model (with --fit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fit: Option<&'a FitResult>,
+}
+
+/// fit.json: the fit and what it was fitted to.
+#[derive(Serialize)]
+struct FitFile<'a> {
+    well: &'a str,
+    card: String,
+    fit_offset: bool,
+    #[serde(flatten)]
+    fit: &'a FitResult,
+}
+
+/// fitted_card.csv: the measured and the fitted load at each card sample.
+fn fitted_card_csv(card: &rodwear_card::SurfaceCard, fit: &FitResult) -> String {
+    let mut s = String::from("time_s,position_m,measured_load_n,fitted_load_n\n");
+    for k in 0..card.len() {
+        s.push_str(&format!(
+            "{:.6},{:.6},{:.3},{:.3}\n",
+            card.time[k],
+            card.position[k],
+            card.load[k],
+            fit.fitted_load.get(k).copied().unwrap_or(f64::NAN)
+        ));
+    }
+    s
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
@@ -68,6 +109,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         errln!("warning: {}", w.message);
     }
     let dh = &d.downhole;
+    let fit_offset = args.fit_offset;
+    let fit = if args.fit || fit_offset {
+        let opts = FitOptions {
+            fit_offset,
+            ..FitOptions::default()
+        };
+        let r = fit_card(&well, &trajectory, &card, opts).map_err(failed)?;
+        if !r.converged {
+            errln!(
+                "warning: the fit stopped at its iteration limit ({} iterations) before the simplex converged",
+                r.iterations
+            );
+        }
+        Some(r)
+    } else {
+        None
+    };
     let summary = CardSummary {
         well: &well.name,
         card: args.card.display().to_string(),
@@ -81,6 +139,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         friction_iterations_max: dh.friction_iterations,
         time_points: dh.n_t(),
         nodes: dh.x.len(),
+        fit: fit.as_ref(),
     };
     let json =
         serde_json::to_string_pretty(&summary).map_err(|e| CliError::Failed(e.to_string()))?;
@@ -95,6 +154,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .to_csv(),
     )?;
     out.write("summary.json", json + "\n")?;
+    if let Some(f) = &fit {
+        let file = FitFile {
+            well: &well.name,
+            card: args.card.display().to_string(),
+            fit_offset,
+            fit: f,
+        };
+        let json =
+            serde_json::to_string_pretty(&file).map_err(|e| CliError::Failed(e.to_string()))?;
+        out.write("fit.json", json + "\n")?;
+        out.write("fit.toml", f.well_toml.clone())?;
+        out.write("fitted_card.csv", fitted_card_csv(&card, f))?;
+    }
     for path in out.commit()? {
         outln!("wrote {}", path.display());
     }
