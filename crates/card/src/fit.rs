@@ -93,7 +93,17 @@ pub struct FitOptions {
     pub start: Option<[f64; 3]>,
     /// Options of the predictive model.
     pub model: ModelOptions,
+    /// Grid spacing of a first, coarse search as a multiple of the fine grid's (the well's
+    /// `longitudinal.segment_length` or [`ModelOptions::segment_length`]); a short search
+    /// on the fine grid follows from its optimum. Default [`COARSE_FACTOR`]; 1 or less: one
+    /// search on the fine grid. Skipped too when the string would get fewer than 20
+    /// segments.
+    pub coarse_factor: f64,
 }
+
+/// The coarse search's grid spacing by default, as a multiple of the well's: 3 (9 times
+/// fewer node-steps per cycle: a third of the nodes, three times the time step).
+pub const COARSE_FACTOR: f64 = 3.0;
 
 impl Default for FitOptions {
     fn default() -> Self {
@@ -105,6 +115,7 @@ impl Default for FitOptions {
             max_cycles: None,
             start: None,
             model: ModelOptions::default(),
+            coarse_factor: COARSE_FACTOR,
         }
     }
 }
@@ -153,6 +164,9 @@ pub struct FitResult {
     /// Nelder-Mead iterations and predictive runs (incl. the sensitivity runs).
     pub iterations: u64,
     pub evaluations: usize,
+    /// Of these, the predictive runs of the coarse search (on [`FitOptions::coarse_factor`]
+    /// times the grid spacing; 0 without a coarse search).
+    pub coarse_evaluations: usize,
     /// Model cycles run in all evaluations.
     pub cycles_run: u64,
     /// Whether the simplex met the tolerance (false: stopped at the iteration limit).
@@ -197,6 +211,9 @@ struct Problem<'a> {
     /// A model in its initial state, for a restart after a failed run.
     fresh: LongitudinalModel,
     state: RefCell<SearchState>,
+    /// Added to the model's load at each card sample, N (empty: none): the coarse model's
+    /// defect correction, fine minus coarse at the last fine evaluation.
+    correction: RefCell<Vec<f64>>,
 }
 
 fn clamp_params(p: [f64; 3]) -> [f64; 3] {
@@ -232,6 +249,17 @@ fn periodic_at(values: &[f64], period: f64, t: f64) -> f64 {
 }
 
 impl Problem<'_> {
+    /// Set the defect correction (empty: none). The best point so far is forgotten (its
+    /// misfit was of another correction); its model state stays the warm start.
+    fn set_correction(&self, correction: Vec<f64>) {
+        *self.correction.borrow_mut() = correction;
+        self.state.borrow_mut().best = None;
+    }
+
+    fn best_point(&self) -> Option<[f64; 3]> {
+        self.state.borrow().best.as_ref().map(|(p, _)| *p)
+    }
+
     /// Misfit of the predictive run `cycle` to the card.
     fn misfit(&self, cycle: &SurfaceCycle) -> (f64, f64, Vec<f64>) {
         let predicted: Vec<f64> = self
@@ -239,6 +267,12 @@ impl Problem<'_> {
             .iter()
             .map(|&t| periodic_at(&cycle.polished_rod_load, cycle.period, t))
             .collect();
+        let corr = self.correction.borrow();
+        let predicted: Vec<f64> = if corr.len() == predicted.len() {
+            predicted.iter().zip(corr.iter()).map(|(p, c)| p + c).collect()
+        } else {
+            predicted
+        };
         let n = predicted.len().max(1) as f64;
         let offset = if self.fit_offset {
             self.card
@@ -413,66 +447,106 @@ pub fn fit_card(
     fit_well.fluid.damping_up = Some(start[0]);
     fit_well.fluid.damping_down = Some(start[1]);
     fit_well.longitudinal.friction_coefficient = start[2];
-    let fresh = LongitudinalModel::with_options(&fit_well, trajectory, &opts.model)?;
-    let mut cycle_opts = CycleOptions::from_well(&fit_well);
-    cycle_opts.model = opts.model.clone();
-    cycle_opts.tolerance = opts.periodic_tolerance.min(cycle_opts.tolerance);
-    if let Some(m) = opts.max_cycles {
-        cycle_opts.max_cycles = m.max(2);
-    }
-    let problem = Problem {
-        card,
-        model_times,
-        cycle_opts,
-        fit_offset: opts.fit_offset,
-        load_range,
-        fresh: fresh.clone(),
-        state: RefCell::new(SearchState {
-            best_model: fresh,
-            best: None,
-            evaluations: 0,
-            cycles: 0,
-        }),
+    let make_problem = |model_opts: &ModelOptions| -> Result<Problem<'_>, CardError> {
+        let fresh = LongitudinalModel::with_options(&fit_well, trajectory, model_opts)?;
+        let mut cycle_opts = CycleOptions::from_well(&fit_well);
+        cycle_opts.model = model_opts.clone();
+        cycle_opts.tolerance = opts.periodic_tolerance.min(cycle_opts.tolerance);
+        if let Some(m) = opts.max_cycles {
+            cycle_opts.max_cycles = m.max(2);
+        }
+        Ok(Problem {
+            card,
+            model_times: model_times.clone(),
+            cycle_opts,
+            fit_offset: opts.fit_offset,
+            load_range,
+            fresh: fresh.clone(),
+            state: RefCell::new(SearchState {
+                best_model: fresh,
+                best: None,
+                evaluations: 0,
+                cycles: 0,
+            }),
+            correction: RefCell::new(Vec::new()),
+        })
     };
-    // The start must run: its error is the user's (a well the model cannot run).
-    problem.evaluate(start)?;
-
-    let x0 = to_search(start);
-    let steps = [0.4, 0.4, 0.5];
-    let mut simplex = vec![x0.clone()];
-    for (j, s) in steps.iter().enumerate() {
-        let mut v = x0.clone();
-        // Step into the bounds (a start on the upper bound steps down).
-        let up = from_search(&{
-            let mut t = x0.clone();
-            t[j] += s;
-            t
-        });
-        v[j] += if clamp_params(up) == up { *s } else { -*s };
-        simplex.push(v);
-    }
-    let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(opts.tolerance.max(0.0))
-        .map_err(|e| CardError::Fit(e.to_string()))?;
-    let res = Executor::new(Cost(&problem), solver)
-        .configure(|s| s.max_iters(opts.max_iterations.max(1)))
-        .run()
-        .map_err(|e| CardError::Fit(e.to_string()))?;
-    let iterations = res.state().get_iter();
-    let converged = matches!(
-        res.state().get_termination_reason(),
-        Some(TerminationReason::SolverConverged)
-    );
-
-    let (p_best, best) = problem
-        .state
-        .borrow()
-        .best
-        .clone()
-        .ok_or_else(|| CardError::Fit("no evaluation succeeded".into()))?;
-    let sensitivity = sensitivity(&problem, p_best, &best)?;
-    let st = problem.state.borrow();
-    let (evaluations, cycles_run) = (st.evaluations, st.cycles);
+    // The coarse stage: its grid spacing, when it is coarser than the well's and leaves the
+    // string at least 20 segments.
+    let fine_seg = opts
+        .model
+        .segment_length
+        .unwrap_or(well.longitudinal.segment_length);
+    let coarse_seg = Some(opts.coarse_factor * fine_seg)
+        .filter(|&c| c > fine_seg && c <= well.rod_string_length() / 20.0);
+    let mut iterations = 0;
+    let mut evaluations = 0;
+    let mut cycles_run = 0;
+    let mut coarse_evaluations = 0;
+    let fine = make_problem(&opts.model)?;
+    let (p_best, best, sensitivity, converged) = match coarse_seg {
+        None => {
+            // The start must run: its error is the user's (a well the model cannot run).
+            fine.evaluate(start)?;
+            let (it, converged) =
+                search(&fine, start, [0.4, 0.4, 0.5], opts.tolerance, opts.max_iterations)?;
+            iterations += it;
+            let (p, best) = fine
+                .state
+                .borrow()
+                .best
+                .clone()
+                .ok_or_else(|| CardError::Fit("no evaluation succeeded".into()))?;
+            let sens = sensitivity(&fine, p, &best)?;
+            (p, best, sens, converged)
+        }
+        Some(c) => {
+            let mut coarse_opts = opts.model.clone();
+            coarse_opts.segment_length = Some(c);
+            let coarse = make_problem(&coarse_opts)?;
+            coarse.evaluate(start)?;
+            let (it, mut converged) = search(
+                &coarse,
+                start,
+                [0.4, 0.4, 0.5],
+                10.0 * opts.tolerance,
+                opts.max_iterations,
+            )?;
+            iterations += it;
+            let mut p = coarse.best_point().unwrap_or(start);
+            let mut fine_eval = fine.evaluate(p)?;
+            // Defect correction: the coarse model plus (fine - coarse) at the last fine
+            // point is searched; repeat until the point stays put.
+            for _ in 0..MAX_CORRECTIONS {
+                set_defect(&coarse, p, &fine_eval)?;
+                let (it, c2) =
+                    search(&coarse, p, [0.1, 0.1, 0.15], opts.tolerance, opts.max_iterations)?;
+                iterations += it;
+                converged = c2;
+                let q = coarse.best_point().unwrap_or(p);
+                let settled = (q[0].ln() - p[0].ln()).abs() < 0.005
+                    && (q[1].ln() - p[1].ln()).abs() < 0.005
+                    && (q[2] - p[2]).abs() < 0.002;
+                fine_eval = fine.evaluate(q)?;
+                p = q;
+                if settled {
+                    break;
+                }
+            }
+            // The sensitivity on the coarse model corrected at the optimum (its misfit
+            // there is the fine model's).
+            set_defect(&coarse, p, &fine_eval)?;
+            let sens = sensitivity(&coarse, p, &fine_eval)?;
+            let st = coarse.state.borrow();
+            evaluations += st.evaluations;
+            coarse_evaluations = st.evaluations;
+            cycles_run += st.cycles;
+            (p, fine_eval, sens, converged)
+        }
+    };
+    let st = fine.state.borrow();
+    evaluations += st.evaluations;
+    cycles_run += st.cycles;
     drop(st);
 
     let offset = best.offset;
@@ -502,6 +576,7 @@ pub fn fit_card(
         sensitivity,
         iterations,
         evaluations,
+        coarse_evaluations,
         cycles_run,
         converged,
         periodic: best.periodic,
@@ -510,6 +585,60 @@ pub fn fit_card(
     };
     result.well_toml = well_toml_snippet(&result, card);
     Ok(result)
+}
+
+/// Most defect-correction rounds of the coarse search: 4.
+const MAX_CORRECTIONS: usize = 4;
+
+/// Correct the coarse problem at p by the fine evaluation there: correction = fine load -
+/// coarse load at each card sample.
+fn set_defect(coarse: &Problem<'_>, p: [f64; 3], fine: &Evaluation) -> Result<(), CardError> {
+    coarse.set_correction(Vec::new());
+    let c = coarse.evaluate(p)?;
+    let corr: Vec<f64> = fine
+        .predicted
+        .iter()
+        .zip(&c.predicted)
+        .map(|(f, c)| f - c)
+        .collect();
+    coarse.set_correction(corr);
+    coarse.evaluate(p)?;
+    Ok(())
+}
+
+/// One Nelder-Mead search from `start` with initial simplex steps `steps` (search
+/// coordinates); the best point is kept in the problem's state. Returns the iterations and
+/// whether the simplex met the tolerance.
+fn search(
+    problem: &Problem<'_>,
+    start: [f64; 3],
+    steps: [f64; 3],
+    tolerance: f64,
+    max_iterations: u64,
+) -> Result<(u64, bool), CardError> {
+    let x0 = to_search(start);
+    let mut simplex = vec![x0.clone()];
+    for (j, s) in steps.iter().enumerate() {
+        let mut v = x0.clone();
+        // Step into the bounds (a start on the upper bound steps down).
+        let mut t = x0.clone();
+        t[j] += s;
+        let up = from_search(&t);
+        v[j] += if clamp_params(up) == up { *s } else { -*s };
+        simplex.push(v);
+    }
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(tolerance.max(0.0))
+        .map_err(|e| CardError::Fit(e.to_string()))?;
+    let res = Executor::new(Cost(problem), solver)
+        .configure(|s| s.max_iters(max_iterations.max(1)))
+        .run()
+        .map_err(|e| CardError::Fit(e.to_string()))?;
+    let converged = matches!(
+        res.state().get_termination_reason(),
+        Some(TerminationReason::SolverConverged)
+    );
+    Ok((res.state().get_iter(), converged))
 }
 
 /// Finite-difference sensitivity around the optimum (see the module documentation).

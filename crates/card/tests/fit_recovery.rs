@@ -101,10 +101,10 @@ fn check(name: &str, r: &FitResult, truth: [f64; 3], noise_rms: f64, secs: f64) 
         (r.friction_coefficient - truth[2]) / truth[2],
     ];
     println!(
-        "{name}: truth D_up {:.3} D_down {:.3} mu {:.3}; fitted {:.4} {:.4} {:.4} (errors {:+.1} % {:+.1} % {:+.1} %); RMS {:.1} N = {:.2} x noise ({:.3} % of range), max {:.0} N; {} iterations, {} evaluations, {} cycles, {secs:.1} s",
+        "{name}: truth D_up {:.3} D_down {:.3} mu {:.3}; fitted {:.4} {:.4} {:.4} (errors {:+.1} % {:+.1} % {:+.1} %); RMS {:.1} N = {:.2} x noise ({:.3} % of range), max {:.0} N; {} iterations, {} evaluations ({} coarse), {} cycles, {secs:.1} s",
         truth[0], truth[1], truth[2], r.damping_up, r.damping_down, r.friction_coefficient,
         100.0 * e[0], 100.0 * e[1], 100.0 * e[2], r.rms_n, r.rms_n / noise_rms,
-        r.rms_percent_of_range, r.max_error_n, r.iterations, r.evaluations, r.cycles_run
+        r.rms_percent_of_range, r.max_error_n, r.iterations, r.evaluations, r.coarse_evaluations, r.cycles_run
     );
     for s in &r.sensitivity {
         println!(
