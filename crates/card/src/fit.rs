@@ -103,7 +103,7 @@ pub struct FitOptions {
 
 /// The coarse search's grid spacing by default, as a multiple of the well's: 3 (9 times
 /// fewer node-steps per cycle: a third of the nodes, three times the time step).
-pub const COARSE_FACTOR: f64 = 3.0;
+pub const COARSE_FACTOR: f64 = 5.0;
 
 impl Default for FitOptions {
     fn default() -> Self {
