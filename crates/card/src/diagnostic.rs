@@ -13,7 +13,10 @@
 //! ```
 //!
 //! with the geometry, the immersion (rod above the wellhead in air) and the pressure taken
-//! at the rod point's MD `x - S + u(x, t)` exactly as the model does.
+//! at the rod point's MD `x - S + u(x, t)` exactly as the model does. D is
+//! `fluid.damping_up` at the instants where the card's polished rod moves up and
+//! `fluid.damping_down` where it moves down (each defaulting to `fluid.damping`), as in
+//! the predictive model.
 //!
 //! # Method and why
 //!
@@ -119,6 +122,10 @@ pub struct Diagnostic {
     fluid_density: f64,
     wellhead_pressure: f64,
     damping_rate: f64,
+    /// Damping rates of the upstroke and the downstroke (`fluid.damping_up`,
+    /// `fluid.damping_down`; both `damping_rate` when the well gives neither), 1/s.
+    damping_rate_up: f64,
+    damping_rate_down: f64,
     friction_coefficient: f64,
     opts: DiagnosticOptions,
 }
@@ -269,11 +276,14 @@ impl Diagnostic {
                 format!("must be >= 0, got {}", well.fluid.density),
             ));
         }
-        if !(well.fluid.damping.is_finite() && well.fluid.damping >= 0.0) {
-            return Err(bad(
-                "fluid.damping",
-                format!("must be >= 0, got {}", well.fluid.damping),
-            ));
+        for (field, d) in [
+            ("fluid.damping", well.fluid.damping),
+            ("fluid.damping_up", well.fluid.damping_up()),
+            ("fluid.damping_down", well.fluid.damping_down()),
+        ] {
+            if !(d.is_finite() && d >= 0.0) {
+                return Err(bad(field, format!("must be >= 0, got {d}")));
+            }
         }
         let mu = well.longitudinal.friction_coefficient;
         if !(mu.is_finite() && mu >= 0.0) {
@@ -289,6 +299,8 @@ impl Diagnostic {
             fluid_density: well.fluid.density,
             wellhead_pressure: well.tubing.wellhead_pressure,
             damping_rate: std::f64::consts::PI * well.fluid.damping / travel_time,
+            damping_rate_up: std::f64::consts::PI * well.fluid.damping_up() / travel_time,
+            damping_rate_down: std::f64::consts::PI * well.fluid.damping_down() / travel_time,
             friction_coefficient: mu,
             opts,
         })
@@ -299,9 +311,15 @@ impl Diagnostic {
         &self.tapers
     }
 
-    /// Viscous damping rate c = pi D / tau, 1/s.
+    /// Viscous damping rate c = pi D / tau of `fluid.damping`, 1/s.
     pub fn damping_rate(&self) -> f64 {
         self.damping_rate
+    }
+
+    /// Damping rates of the upstroke and the downstroke, 1/s: the march uses the one of the
+    /// polished rod's direction at each instant (as the predictive model does).
+    pub fn damping_rates(&self) -> (f64, f64) {
+        (self.damping_rate_up, self.damping_rate_down)
     }
 
     /// Pressure the solver form of the effective force uses at MD `md` (wellhead pressure
@@ -382,7 +400,19 @@ impl Diagnostic {
         let mut above = vec![0.0; nt];
         let mut below = vec![0.0; nt];
         let mut pump_load = vec![0.0; nt];
-        let c = self.damping_rate;
+        // The damping rate of each instant, by the polished rod's direction (upstroke: its
+        // velocity, positive down, negative).
+        let damping_at: Vec<f64> = (0..nt)
+            .map(|n| {
+                let np = if n + 1 == nt { 0 } else { n + 1 };
+                let nm = if n == 0 { nt - 1 } else { n - 1 };
+                if disp[np] - disp[nm] < 0.0 {
+                    self.damping_rate_up
+                } else {
+                    self.damping_rate_down
+                }
+            })
+            .collect();
         let mu = self.friction_coefficient;
         let eps = self.opts.friction_velocity;
         let rho_f = self.fluid_density;
@@ -430,6 +460,7 @@ impl Diagnostic {
                 } else {
                     above[n]
                 };
+                let c = damping_at[n];
                 let base = m * acc + f_above - wt + c * m * vel;
                 let f_below = if mu > 0.0 {
                     let s = vel / (vel.abs() + eps);

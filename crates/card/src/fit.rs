@@ -269,7 +269,11 @@ impl Problem<'_> {
             .collect();
         let corr = self.correction.borrow();
         let predicted: Vec<f64> = if corr.len() == predicted.len() {
-            predicted.iter().zip(corr.iter()).map(|(p, c)| p + c).collect()
+            predicted
+                .iter()
+                .zip(corr.iter())
+                .map(|(p, c)| p + c)
+                .collect()
         } else {
             predicted
         };
@@ -488,8 +492,13 @@ pub fn fit_card(
         None => {
             // The start must run: its error is the user's (a well the model cannot run).
             fine.evaluate(start)?;
-            let (it, converged) =
-                search(&fine, start, [0.4, 0.4, 0.5], opts.tolerance, opts.max_iterations)?;
+            let (it, converged) = search(
+                &fine,
+                start,
+                [0.4, 0.4, 0.5],
+                opts.tolerance,
+                opts.max_iterations,
+            )?;
             iterations += it;
             let (p, best) = fine
                 .state
@@ -519,8 +528,13 @@ pub fn fit_card(
             // point is searched; repeat until the point stays put.
             for _ in 0..MAX_CORRECTIONS {
                 set_defect(&coarse, p, &fine_eval)?;
-                let (it, c2) =
-                    search(&coarse, p, [0.1, 0.1, 0.15], opts.tolerance, opts.max_iterations)?;
+                let (it, c2) = search(
+                    &coarse,
+                    p,
+                    [0.1, 0.1, 0.15],
+                    opts.tolerance,
+                    opts.max_iterations,
+                )?;
                 iterations += it;
                 converged = c2;
                 let q = coarse.best_point().unwrap_or(p);

@@ -259,3 +259,51 @@ fn model_card_analysis_matches_the_well() {
     assert_eq!(a.condition, PumpCondition::FluidPound);
     assert_eq!(e.model_analysis.condition, PumpCondition::FluidPound);
 }
+
+#[test]
+fn stroke_dependent_damping_round_trip() {
+    // wells/vertical with upstroke damping 0.2 and downstroke damping 0.03: the diagnostic
+    // picks the rate by the card's polished-rod direction as the model does, so the round
+    // trip meets the 2 % criterion; with the single `damping` instead it does not.
+    let set = |w: &mut rodwear_well::Well| {
+        w.fluid.damping_up = Some(0.2);
+        w.fluid.damping_down = Some(0.03);
+    };
+    let (e, _, _) = round_trip_with("vertical", false, set);
+    println!(
+        "up/down damping round trip: pump load error {:.2} % of the fluid load",
+        100.0 * e.pump_load
+    );
+    assert!(e.pump_load < 0.02, "{:.2} %", 100.0 * e.pump_load);
+    // The same card diagnosed with one damping of 0.05 misses.
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../wells/vertical");
+    let mut well = load_well(&dir).unwrap();
+    set(&mut well);
+    let traj = Trajectory::from_survey(&well.survey).unwrap();
+    let cycle = run_to_periodic(&well, &traj, &CycleOptions::from_well(&well)).unwrap();
+    let mut text = String::from("time_s,position_m,load_n\n");
+    for k in 0..cycle.len() {
+        let (u, prl, _, _) = cycle.snapshot_scalars(k);
+        text.push_str(&format!(
+            "{:.9},{:.9},{:.6}\n",
+            cycle.times()[k],
+            cycle.stroke() - u,
+            prl
+        ));
+    }
+    let card = parse_card(&text, &dir.join("card.csv"), &well.unit).unwrap();
+    well.fluid.damping_up = None;
+    well.fluid.damping_down = None;
+    let out = diagnose(&well, &traj, &card, DiagnosticOptions::default()).unwrap();
+    let pd = pump_data(&well, &traj);
+    let fluid_load = (pd.discharge_pressure - well.pump.intake_pressure) * pd.plunger_area;
+    let worst = (0..cycle.len())
+        .map(|k| {
+            let (_, _, _, pl) = cycle.snapshot_scalars(k);
+            (out.downhole.pump_load_at(cycle.times()[k]) - pl).abs()
+        })
+        .fold(0.0f64, f64::max)
+        / fluid_load;
+    println!("single damping 0.05 on that card: {:.1} %", 100.0 * worst);
+    assert!(worst > 0.04, "{:.2} %", 100.0 * worst);
+}
