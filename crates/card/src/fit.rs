@@ -638,7 +638,12 @@ fn search(
         let mut t = x0.clone();
         t[j] += s;
         let up = from_search(&t);
-        v[j] += if clamp_params(up) == up { *s } else { -*s };
+        let hi = if j < 2 {
+            DAMPING_BOUNDS.1
+        } else {
+            FRICTION_BOUNDS.1
+        };
+        v[j] += if up[j] <= hi { *s } else { -*s };
         simplex.push(v);
     }
     let solver = NelderMead::new(simplex)

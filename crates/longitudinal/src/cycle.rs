@@ -362,8 +362,8 @@ fn drive(
         model.solver_mut().reset_energy();
         let e_start = model.solver().stored_energy();
         let delivered_start = model.solver().pump().delivered_travel;
-        for k in 0..n_rec {
-            prl[k] = record(k, model.solver());
+        for (k, prl_k) in prl.iter_mut().enumerate() {
+            *prl_k = record(k, model.solver());
             for s in 0..per_record {
                 // Exact times on the record grid (no drift of the clock).
                 let t_next = t_start + h * (k * per_record + s + 1) as f64;
