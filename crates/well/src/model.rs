@@ -130,10 +130,10 @@ pub struct Fluid {
     /// with c = pi D / tau, tau = sum(L_i / a_i) the one-way wave travel time. Default 0.05.
     pub damping: f64,
     /// Upstroke damping factor (`fluid.damping_up`), used while the polished rod moves up.
-    /// None: [`Self::damping`]. Read it through [`Self::damping_up`].
+    /// None: [`Self::damping`]. Read it through [`Self::damping_up()`].
     pub damping_up: Option<f64>,
     /// Downstroke damping factor (`fluid.damping_down`). None: [`Self::damping`]. Read it
-    /// through [`Self::damping_down`].
+    /// through [`Self::damping_down()`].
     pub damping_down: Option<f64>,
 }
 

@@ -399,3 +399,21 @@ fn user_text_in_messages_is_quoted_short() {
     let e = err(&BASE.replacen("stroke = \"3 m\"", "stroke = \"3\\u0000m\"", 1));
     assert!(!e.to_string().contains('\0'), "{e}");
 }
+
+#[test]
+fn stroke_dampings_default_to_damping_and_are_checked() {
+    let w = parse(&format!("{BASE}\n[fluid]\ndamping = 0.07\n")).unwrap();
+    assert!(w.fluid.damping_up.is_none() && w.fluid.damping_down.is_none());
+    assert!(close(w.fluid.damping_up(), 0.07) && close(w.fluid.damping_down(), 0.07));
+    let w = parse(&format!(
+        "{BASE}\n[fluid]\ndamping = 0.07\ndamping_up = 0.12\ndamping_down = 0.03\n"
+    ))
+    .unwrap();
+    assert!(close(w.fluid.damping_up(), 0.12) && close(w.fluid.damping_down(), 0.03));
+    assert!(close(w.fluid.damping, 0.07));
+    // Negative: the error names the key and its line.
+    let e = err(&format!("{BASE}\n[fluid]\ndamping_down = -0.1\n"));
+    assert_err(&e, 19, "fluid.damping_down", "negative");
+    let e = err(&format!("{BASE}\n[fluid]\ndamping_up = \"0.1\"\n"));
+    assert_eq!(e.line, Some(19), "{e}");
+}
