@@ -518,7 +518,7 @@ pub fn fit_card(
                 &coarse,
                 start,
                 [0.4, 0.4, 0.5],
-                10.0 * opts.tolerance,
+                30.0 * opts.tolerance,
                 opts.max_iterations,
             )?;
             iterations += it;
@@ -531,7 +531,7 @@ pub fn fit_card(
                 let (it, c2) = search(
                     &coarse,
                     p,
-                    [0.1, 0.1, 0.15],
+                    [0.05, 0.05, 0.075],
                     opts.tolerance,
                     opts.max_iterations,
                 )?;
