@@ -331,6 +331,9 @@ impl Problem<'_> {
     }
 }
 
+/// The largest cost the search sees (a point the model cannot run, or far out of bounds).
+const WORST_COST: f64 = 1e6;
+
 /// The cost function argmin drives: a view of the problem.
 struct Cost<'p, 'a>(&'p Problem<'a>);
 
@@ -340,16 +343,26 @@ impl CostFunction for Cost<'_, '_> {
 
     fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
         let problem = self.0;
+        // A point far outside (or not a number) never reaches the model; the cost stays
+        // finite so that the simplex can order its vertices.
+        if x.iter().any(|v| !v.is_finite() || v.abs() > 1e3) {
+            return Ok(WORST_COST);
+        }
         let p = from_search(x);
         let inside = clamp_params(p);
         let xi = to_search([inside[0], inside[1], inside[2]]);
         let distance: f64 = x.iter().zip(&xi).map(|(a, b)| (a - b).abs()).sum();
         let misfit = match problem.evaluate(inside) {
-            Ok(e) => e.rms / problem.load_range,
+            Ok(e) if e.rms.is_finite() => e.rms / problem.load_range,
             // A run that diverges even from rest: a poor point, not the end of the search.
-            Err(_) => 10.0,
+            _ => 10.0,
         };
-        Ok(misfit + distance)
+        let cost = misfit + distance;
+        Ok(if cost.is_finite() {
+            cost.min(WORST_COST)
+        } else {
+            WORST_COST
+        })
     }
 }
 
