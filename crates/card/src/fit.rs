@@ -43,6 +43,20 @@
 //! prediction's 1e-3 so that the misfit is smooth enough for the simplex and the finite
 //! differences).
 //!
+//! # Coarse model with defect correction
+//!
+//! A periodic run on the well's grid is the cost. The search first runs on a model with
+//! [`COARSE_FACTOR`] times the grid spacing (a fifth of the nodes at five times the time
+//! step: 25 times cheaper), to 30 times the tolerance; then the fine model is run at the
+//! coarse optimum p_i, the coarse model plus the correction `F(p_i) - C(p_i)` (fine minus
+//! coarse load at each card sample) is searched from p_i with a small simplex (0.05 / 0.05 /
+//! 0.075), and this repeats (at most [`MAX_CORRECTIONS`] rounds) until the point stays put
+//! (0.5 % in damping, 0.002 in mu). The corrected model equals the fine one at p_i and
+//! differs from it only by the change of the discretisation error with p. The fine model's
+//! run at the final point gives the reported residual; the sensitivity is taken on the
+//! corrected coarse model (whose misfit there is the fine one's). The fine model starts from
+//! its own static state, the coarse one from the coarse; both warm-start as above.
+//!
 //! # Sensitivity
 //!
 //! Around the optimum, per parameter with the others fixed (the offset profiled): central
@@ -615,7 +629,7 @@ pub fn fit_card(
 }
 
 /// Most defect-correction rounds of the coarse search: 4.
-const MAX_CORRECTIONS: usize = 4;
+pub const MAX_CORRECTIONS: usize = 4;
 
 /// Correct the coarse problem at p by the fine evaluation there: correction = fine load -
 /// coarse load at each card sample.
