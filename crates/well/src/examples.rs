@@ -162,6 +162,8 @@ pub fn j_shaped() -> Well {
             density: 900.0,
             damping: 0.05,
             service_factor: 1.0,
+            damping_up: None,
+            damping_down: None,
         },
         unit: PumpingUnit {
             kind: UnitKind::Harmonic,

@@ -188,6 +188,24 @@ pub struct Fluid {
     /// API RP 11BR service factor SF of the modified Goodman diagram (1.0 non-corrosive; lower
     /// in salt water or H2S). Default 1.0.
     pub service_factor: f64,
+    /// Upstroke damping factor (`fluid.damping_up`), used while the polished rod moves up.
+    /// None: [`Self::damping`]. Read it through [`Self::damping_up()`].
+    pub damping_up: Option<f64>,
+    /// Downstroke damping factor (`fluid.damping_down`). None: [`Self::damping`]. Read it
+    /// through [`Self::damping_down()`].
+    pub damping_down: Option<f64>,
+}
+
+impl Fluid {
+    /// The damping factor of the upstroke: `damping_up`, else `damping`.
+    pub fn damping_up(&self) -> f64 {
+        self.damping_up.unwrap_or(self.damping)
+    }
+
+    /// The damping factor of the downstroke: `damping_down`, else `damping`.
+    pub fn damping_down(&self) -> f64 {
+        self.damping_down.unwrap_or(self.damping)
+    }
 }
 
 /// API 11E geometry of a conventional crank-balanced unit (all lengths m).

@@ -429,6 +429,16 @@ impl Checker<'_> {
             "0 to 1",
             "the damping ratio of the fundamental mode: 1 is critical damping; field values are 0.05 to 0.5",
         )?;
+        for (field, v) in [
+            ("fluid.damping_up", fl.damping_up),
+            ("fluid.damping_down", fl.damping_down),
+        ] {
+            if let Some(v) = v {
+                let d = self.val(field, v, None);
+                self.non_negative(&d)?;
+                self.within(&d, 0.0, 1.0, "0 to 1", "as fluid.damping")?;
+            }
+        }
         if let Some(r) = rods.iter().find(|r| r.density <= fl.density) {
             return Err(self.err(
                 &fd,

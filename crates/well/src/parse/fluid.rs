@@ -15,6 +15,8 @@ pub(super) struct RawFluid {
     density: Option<Q>,
     damping: Option<Spanned<f64>>,
     service_factor: Option<Spanned<f64>>,
+    damping_up: Option<Spanned<f64>>,
+    damping_down: Option<Spanned<f64>>,
 }
 
 pub(super) fn parse(
@@ -26,6 +28,8 @@ pub(super) fn parse(
         density: None,
         damping: None,
         service_factor: None,
+        damping_up: None,
+        damping_down: None,
     };
     let rf = raw.unwrap_or(&no_fluid);
     let fl = 1;
@@ -52,10 +56,21 @@ pub(super) fn parse(
             ),
         ));
     }
+    // Upstroke / downstroke damping: written, or None (then `damping`).
+    let by_stroke = |v: &Option<Spanned<f64>>, field: &str| -> Result<Option<f64>, InputError> {
+        match v {
+            Some(_) => Ok(Some(cx.num_or(v, field, fdamp.si, fl)?.si)),
+            None => Ok(None),
+        }
+    };
+    let damping_up = by_stroke(&rf.damping_up, "fluid.damping_up")?;
+    let damping_down = by_stroke(&rf.damping_down, "fluid.damping_down")?;
     let fluid = Fluid {
         density: fd.si,
         damping: fdamp.si,
         service_factor: sf.si,
+        damping_up,
+        damping_down,
     };
     cx.checker().fluid(&fluid, rods)?;
     Ok(fluid)
