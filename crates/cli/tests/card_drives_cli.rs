@@ -52,7 +52,11 @@ fn the_models_own_card_gives_back_the_models_wear_life() {
     let measured = simulate(&dir.path().join("card"), Some(&card));
     assert_eq!(predicted["axial_loading"], "predictive");
     assert_eq!(measured["axial_loading"], "card diagnostic");
-    assert!(measured["card"].as_str().unwrap().ends_with("card.csv"));
+    assert!(measured["card_file"]
+        .as_str()
+        .unwrap()
+        .ends_with("card.csv"));
+    assert!(predicted["card_file"].is_null());
     let life = |s: &serde_json::Value| {
         s["models"][0]["wear"]["tubing_life_years"]
             .as_f64()
@@ -126,11 +130,15 @@ fn report_with_a_card_says_what_drove_the_wear() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["axial_loading"], "card diagnostic");
+    assert!(s["card_file"].as_str().unwrap().ends_with("card.csv"));
+    // The comparison of the model's own card with the model: almost no difference.
+    assert!(s["card"]["rms_difference_percent"].as_f64().unwrap() < 1.0);
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(
         html.contains("driven by the measured surface card"),
         "headline"
     );
+    assert!(html.contains("Surface card: measured and predictive model"));
     // One card, one well.
     let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
         .arg("report")

@@ -148,7 +148,7 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         escape(&s.well)
     );
     let _ = writeln!(o, "<h1>Annual wear-life report: {}</h1>", escape(&s.well));
-    let loading = match &s.card {
+    let loading = match &s.card_file {
         Some(card) => format!(
             "driven by the measured surface card <code>{}</code> (the axial force along the string from its diagnostic analysis)",
             escape(card)
@@ -406,6 +406,11 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         "Load on the bottom of the string against plunger position.",
     );
     o.push_str("</div></section>\n");
+
+    if let (Some(view), Some(cs)) = (&input.card, &s.card) {
+        measured_card(&mut o, view, cs);
+    }
+    rod_stress(&mut o, s);
 
     // Axial force.
     section(&mut o, "axial", "Axial-force envelope and compression zone");
@@ -692,6 +697,136 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
     );
     o.push_str("</body></html>\n");
     o
+}
+
+/// The measured card that drove the run: the overlay with the predictive card, the pump card
+/// of the diagnostic and the table of what drove the wear.
+fn measured_card(o: &mut String, view: &crate::input::CardView, cs: &crate::summary::CardSummary) {
+    section(o, "measuredcard", "The measured card that drove the wear");
+    let close = |mut v: Vec<(f64, f64)>| {
+        if let Some(first) = v.first().copied() {
+            v.push(first);
+        }
+        v
+    };
+    let kn = |pos: &[f64], load: &[f64]| -> Vec<(f64, f64)> {
+        close(pos.iter().zip(load).map(|(x, y)| (*x, y / 1e3)).collect())
+    };
+    o.push_str("<table><tr><th class=\"l\">which loading drove the wear</th><th class=\"l\">value</th></tr>");
+    let _ = write!(
+        o,
+        "<tr><td class=\"l\">axial loading of the transverse models</td><td class=\"l\">diagnostic of the measured surface card</td></tr>\
+<tr><td class=\"l\">card file</td><td class=\"l\"><code>{}</code></td></tr>\
+<tr><td class=\"l\">samples</td><td>{}</td></tr>\
+<tr><td class=\"l\">period (s)</td><td>{}</td></tr>\
+<tr><td class=\"l\">peak / minimum polished-rod load, measured (N)</td><td>{} / {}</td></tr>\
+<tr><td class=\"l\">peak / minimum polished-rod load, predictive model (N)</td><td>{} / {}</td></tr>\
+<tr><td class=\"l\">RMS difference, measured &minus; predicted surface load</td><td>{} N ({} % of the measured load range)</td></tr></table>",
+        escape(&cs.file),
+        vi("card.samples", cs.samples),
+        v("card.period_s", cs.period_s),
+        v("card.measured_peak_load_n", cs.measured_peak_load_n),
+        v("card.measured_min_load_n", cs.measured_min_load_n),
+        v("card.predicted_peak_load_n", cs.predicted_peak_load_n),
+        v("card.predicted_min_load_n", cs.predicted_min_load_n),
+        v("card.rms_difference_n", cs.rms_difference_n),
+        v("card.rms_difference_percent", cs.rms_difference_percent),
+    );
+    o.push_str("<p class=\"small\">The RMS difference compares the loads at 360 equal fractions of each cycle, at the phase offset that best matches the positions: it says how far the well's predictive model is from what was measured; the wear in this report follows the measured card.</p>");
+    o.push_str("<div class=\"grid\">");
+    figure(
+        o,
+        &LinePlot::new(
+            "Surface card: measured and predictive model",
+            "Polished-rod position above the bottom of the stroke (m)",
+            "Polished-rod load (kN)",
+        )
+        .line(
+            "measured card",
+            thin(&kn(&view.position, &view.load), MAX_POINTS),
+        )
+        .line(
+            "predictive model",
+            thin(
+                &kn(&view.predicted_position, &view.predicted_load),
+                MAX_POINTS,
+            ),
+        )
+        .size(520.0, 380.0)
+        .to_svg(),
+        "The measured surface card and the well's predictive longitudinal model's periodic surface card, overlaid.",
+    );
+    figure(
+        o,
+        &LinePlot::new(
+            "Pump card from the measured card",
+            "Plunger position above the bottom of its stroke (m)",
+            "Pump load (kN, effective)",
+        )
+        .line(
+            "diagnostic",
+            thin(&kn(&view.pump_position, &view.pump_load), MAX_POINTS),
+        )
+        .hline(0.0, "zero load")
+        .size(520.0, 380.0)
+        .to_svg(),
+        "The pump card computed from the measured surface card by the diagnostic analysis (damped wave equation marched down the string).",
+    );
+    o.push_str("</div>");
+    match &cs.pump {
+        Some(p) => {
+            let _ = writeln!(
+                o,
+                "<p><b>Pump card:</b> gross stroke {} m, net stroke {} m, fillage {}; fluid load {} N; estimated intake pressure {} MPa ({} psi); condition: <b>{}</b>.</p>",
+                v("card.pump.gross_stroke_m", p.gross_stroke_m),
+                v("card.pump.net_stroke_m", p.net_stroke_m),
+                v("card.pump.fillage", p.fillage),
+                v("card.pump.fluid_load_n", p.fluid_load_n),
+                v("card.pump.intake_pressure_mpa", p.intake_pressure_mpa),
+                v("card.pump.intake_pressure_psi", p.intake_pressure_psi),
+                escape(p.condition),
+            );
+        }
+        None => o.push_str("<p>The pump card has no stroke: nothing to analyse.</p>"),
+    }
+    o.push_str("</section>\n");
+}
+
+/// The rod stress per taper and the API RP 11BR modified Goodman loading.
+fn rod_stress(o: &mut String, s: &Summary) {
+    if s.taper_stress.is_empty() {
+        return;
+    }
+    section(o, "rodstress", "Rod stress (API RP 11BR modified Goodman)");
+    o.push_str("<table><tr><th class=\"l\">taper</th><th>diameter</th><th>grade</th><th>max stress (MPa / ksi)</th><th>min stress (MPa / ksi)</th><th>allowable S<sub>A</sub> (MPa / ksi)</th><th>loading (%)</th><th class=\"l\">over 100 %</th></tr>");
+    for (k, t) in s.taper_stress.iter().enumerate() {
+        let key = |f: &str| format!("taper_stress.{k}.{f}");
+        let _ = write!(
+            o,
+            "<tr><td class=\"l\">{}</td><td>{} mm ({} in)</td><td>{}</td><td>{} / {}</td><td>{} / {}</td><td>{} / {}</td><td>{}</td><td class=\"l\">{}</td></tr>",
+            k + 1,
+            v(&key("diameter_mm"), t.diameter_mm),
+            v(&key("diameter_in"), t.diameter_in),
+            escape(t.grade),
+            v(&key("max_stress_mpa"), t.max_stress_mpa),
+            v(&key("max_stress_ksi"), t.max_stress_ksi),
+            v(&key("min_stress_mpa"), t.min_stress_mpa),
+            v(&key("min_stress_ksi"), t.min_stress_ksi),
+            v(&key("allowable_stress_mpa"), t.allowable_stress_mpa),
+            v(&key("allowable_stress_ksi"), t.allowable_stress_ksi),
+            t.goodman_loading_percent.map_or_else(
+                || "no allowable range".to_string(),
+                |l| v(&key("goodman_loading_percent"), l)
+            ),
+            if t.overloaded { "<b>overloaded</b>" } else { "no" },
+        );
+    }
+    let sf = s.taper_stress.first().map_or(1.0, |t| t.service_factor);
+    let _ = writeln!(
+        o,
+        "</table><p class=\"small\">Stress at the top of each taper over the periodic cycle of the well's predictive longitudinal model (true force over the rod body area; the top taper carries the polished-rod load). Allowable stress S<sub>A</sub> = (T/4 + 0.5625 &sigma;<sub>min</sub>) &times; SF with T the grade's minimum tensile strength and SF = {} the service factor; loading = (&sigma;<sub>max</sub> &minus; &sigma;<sub>min</sub>) / (S<sub>A</sub> &minus; &sigma;<sub>min</sub>).</p></section>",
+        v("taper_stress.0.service_factor", sf)
+    );
 }
 
 /// Keep at most `n` of the finite points `(x, md)`: in runs along the series, the point of

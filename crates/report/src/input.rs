@@ -82,6 +82,34 @@ pub struct GuidedRun {
     pub wear: WearResult,
 }
 
+/// The measured card that drove the run, beside the predictive model's card of the well.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CardView {
+    /// The card's file.
+    pub file: std::path::PathBuf,
+    /// Samples in the file.
+    pub samples: usize,
+    /// Period of the measured cycle, s.
+    pub period: f64,
+    /// Time of each sample from the first, s; polished-rod position up from the bottom of
+    /// the stroke, m; polished-rod load, N (the card as read).
+    pub time: Vec<f64>,
+    pub position: Vec<f64>,
+    pub load: Vec<f64>,
+    /// The predictive longitudinal model's periodic surface card of the well: time from the
+    /// top of the stroke (s), position up from the bottom (m), load (N).
+    pub predicted_time: Vec<f64>,
+    pub predicted_period: f64,
+    pub predicted_position: Vec<f64>,
+    pub predicted_load: Vec<f64>,
+    /// The diagnostic's pump card: plunger position up from the bottom of its stroke (m),
+    /// pump load (effective, N), on the diagnostic's time grid.
+    pub pump_position: Vec<f64>,
+    pub pump_load: Vec<f64>,
+    /// The pump-card analysis (None: the pump card has no stroke).
+    pub analysis: Option<rodwear_card::PumpCardAnalysis>,
+}
+
 /// Everything a report needs.
 #[derive(Debug, Clone)]
 pub struct ReportInput {
@@ -91,4 +119,9 @@ pub struct ReportInput {
     pub run: RunView,
     pub recommendation: GuideRecommendation,
     pub guided: Option<GuidedRun>,
+    /// Stress at the top of each taper over the predictive model's periodic cycle, with the
+    /// API RP 11BR modified Goodman loading (empty: not computed).
+    pub taper_stress: Vec<rodwear_longitudinal::TaperStress>,
+    /// The measured card and the predictive card, when a card drove the run.
+    pub card: Option<CardView>,
 }

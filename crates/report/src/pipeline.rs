@@ -1,12 +1,14 @@
 //! From a well to a report input: trajectory, the coupled run (rodwear-sim), the guide
 //! recommendation and the re-run with the recommended guides.
 
+use rodwear_card::DiagnosticOptions;
+use rodwear_longitudinal::{run_to_periodic, taper_stresses, CycleOptions, PeriodicCycle};
 use rodwear_sim::{Progress, RunResult, SimError, SimOptions};
 use rodwear_well::{InputError, Trajectory, TransverseModel, Well};
 
 use crate::guides::{recommend, side_load_per_coupling};
 use crate::input::{
-    AxialRow, Cards, GuidedRun, ReportInput, ReportOptions, RunView, TrajectoryRow,
+    AxialRow, CardView, Cards, GuidedRun, ReportInput, ReportOptions, RunView, TrajectoryRow,
 };
 
 /// Why a report could not be made.
@@ -116,23 +118,40 @@ fn validate(opts: &PipelineOptions, well: &Well) -> Result<f64, ReportError> {
     Ok(threshold)
 }
 
+fn sim_error(well: &Well, guided: bool, source: SimError) -> ReportError {
+    ReportError::Sim {
+        well: well.name.clone(),
+        phase: if guided {
+            "run with the recommended guides"
+        } else {
+            "simulation"
+        },
+        source: Box::new(source),
+    }
+}
+
+/// The transverse run of `well` played back from `cycle` (the longitudinal model and the card
+/// diagnostic do not depend on the rod guides, so the well as given and the guided well share
+/// it).
 fn simulate(
     well: &Well,
+    trajectory: &Trajectory,
     opts: &PipelineOptions,
+    cycle: &dyn rodwear_sim::AxialCycle,
     prefix: Option<&'static str>,
     progress: &mut dyn FnMut(Stage),
 ) -> Result<RunResult, ReportError> {
+    let guided = prefix.is_some();
     let sim_opts = SimOptions {
         model: opts.model,
         cycles: opts.cycles,
         map_samples_per_cycle: opts.map_samples_per_cycle,
         wear: true,
-        card: opts.card.clone(),
+        // The loading is `cycle`, given to run_with (which does not read `card`).
+        card: None,
         ..SimOptions::default()
     };
-    let mut last_phase = "longitudinal";
     let mut forward = |p: Progress| {
-        last_phase = p.phase;
         let phase = match (prefix, p.phase) {
             (None, "longitudinal") => "longitudinal",
             (None, _) => "transverse",
@@ -144,16 +163,10 @@ fn simulate(
             fraction: p.fraction,
         });
     };
-    let result = rodwear_sim::run(well, &sim_opts, &mut forward);
-    result.map_err(|source| ReportError::Sim {
-        well: well.name.clone(),
-        phase: if prefix.is_some() {
-            "run with the recommended guides"
-        } else {
-            "simulation"
-        },
-        source: Box::new(source),
-    })
+    let geometry =
+        rodwear_sim::geometry_table(well, trajectory).map_err(|e| sim_error(well, guided, e))?;
+    rodwear_sim::run_with(well, &sim_opts, geometry, cycle, &mut forward)
+        .map_err(|e| sim_error(well, guided, e))
 }
 
 fn run_view(run: RunResult) -> Result<RunView, ReportError> {
@@ -220,7 +233,34 @@ pub fn prepare(
         phase: "trajectory",
         fraction: 1.0,
     });
-    let run = run_view(simulate(well, opts, None, progress)?)?;
+    let traj = Trajectory::from_survey(&well.survey)?;
+    progress(Stage {
+        phase: "longitudinal",
+        fraction: 0.0,
+    });
+    // The predictive model's periodic cycle, once: it drives the runs without a card, gives
+    // the rod stresses, and with a card the predictive surface card to compare with.
+    let cycle = run_to_periodic(well, &traj, &CycleOptions::from_well(well))
+        .map_err(|e| sim_error(well, false, e.into()))?;
+    let taper_stress = taper_stresses(well, &cycle);
+    let (loading, card_view) = match &opts.card {
+        Some(card) => {
+            let d = rodwear_card::diagnose(well, &traj, card, DiagnosticOptions::default())
+                .map_err(|e| sim_error(well, false, e.into()))?;
+            let view = card_view(card, &cycle, &d);
+            (
+                Some(rodwear_sim::CardLoading::from_downhole(d.downhole)),
+                Some(view),
+            )
+        }
+        None => (None, None),
+    };
+    // Both runs play back the same loading: the card's diagnostic, or the predictive cycle.
+    let axial: &dyn rodwear_sim::AxialCycle = match &loading {
+        Some(c) => c,
+        None => &cycle,
+    };
+    let run = run_view(simulate(well, &traj, opts, axial, None, progress)?)?;
     let loads = side_load_per_coupling(&run.wear);
     let recommendation = recommend(well, &loads, threshold);
     let guided = if opts.compare_guides && !recommendation.guides.is_empty() {
@@ -230,7 +270,7 @@ pub fn prepare(
             .extend(recommendation.guides.iter().cloned());
         // A well changed in code: the recommended guides must pass the well's checks.
         guided_well.validate()?;
-        let g = simulate(&guided_well, opts, Some("guides"), progress)?;
+        let g = simulate(&guided_well, &traj, opts, axial, Some("guides"), progress)?;
         let wear = g
             .wear
             .ok_or_else(|| ReportError::NoWear(well.name.clone()))?;
@@ -252,5 +292,36 @@ pub fn prepare(
         run,
         recommendation,
         guided,
+        taper_stress,
+        card: card_view,
     })
+}
+
+/// The measured card, the predictive card and the diagnostic's pump card, for the report.
+fn card_view(
+    card: &rodwear_card::SurfaceCard,
+    cycle: &PeriodicCycle,
+    d: &rodwear_card::Diagnosis,
+) -> CardView {
+    let stroke = cycle.stroke();
+    let (predicted_position, predicted_load): (Vec<f64>, Vec<f64>) = cycle
+        .surface_card()
+        .into_iter()
+        .map(|(u, load)| (stroke - u, load))
+        .unzip();
+    CardView {
+        file: card.source.clone(),
+        samples: card.len(),
+        period: card.period,
+        time: card.time.clone(),
+        position: card.position.clone(),
+        load: card.load.clone(),
+        predicted_time: cycle.times().to_vec(),
+        predicted_period: cycle.period(),
+        predicted_position,
+        predicted_load,
+        pump_position: d.downhole.pump_position.clone(),
+        pump_load: d.downhole.pump_load.clone(),
+        analysis: d.analysis,
+    }
 }

@@ -7,7 +7,7 @@ use serde::Serialize;
 use rodwear_wear::{crescent, life, WearResult};
 
 use crate::guides::{side_load_per_coupling, CouplingLoad};
-use crate::input::{ReportInput, TrajectoryRow};
+use crate::input::{CardView, ReportInput, TrajectoryRow};
 
 use rodwear_output::table::GuideRow;
 use rodwear_well::units::{LBF, PSI};
@@ -134,8 +134,13 @@ pub struct Summary {
     /// What drove the transverse models: `"predictive"` (the longitudinal model of the well's
     /// pumping unit) or `"card diagnostic"` (the measured card `card`).
     pub axial_loading: &'static str,
-    /// The measured card's file when one drove the run.
-    pub card: Option<String>,
+    /// The measured card's file when one drove the run (null: the predictive model did).
+    pub card_file: Option<String>,
+    /// The measured card against the predictive model, and its pump card (null: no card).
+    pub card: Option<CardSummary>,
+    /// Stress at the top of each taper over the predictive model's periodic cycle and the
+    /// API RP 11BR modified Goodman loading.
+    pub taper_stress: Vec<TaperStressEntry>,
     /// Operating years the wall loss refers to.
     pub year: f64,
     /// Years until the first groove reaches the allowed wall loss (null: no wear).
@@ -170,6 +175,200 @@ pub struct Summary {
     pub critical_depths_separation_m: f64,
     pub recommended_guides: Vec<GuideRow>,
     pub with_guides: Option<WithGuides>,
+}
+
+/// The measured card that drove the run, against the predictive model (summary.json `card`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CardSummary {
+    /// The card's file.
+    pub file: String,
+    pub samples: usize,
+    /// Period of the measured cycle, s.
+    pub period_s: f64,
+    /// Peak and minimum polished-rod load: measured, and the predictive model's, N.
+    pub measured_peak_load_n: f64,
+    pub measured_min_load_n: f64,
+    pub predicted_peak_load_n: f64,
+    pub predicted_min_load_n: f64,
+    /// RMS of measured minus predicted polished-rod load over the cycle, N, and as a percentage
+    /// of the measured load range (see [`surface_rms_difference`]).
+    pub rms_difference_n: f64,
+    pub rms_difference_percent: f64,
+    /// The diagnostic's pump card, analysed (null: the pump card has no stroke).
+    pub pump: Option<PumpSummary>,
+}
+
+/// The pump-card analysis of the card's diagnostic (rodwear-card `PumpCardAnalysis`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PumpSummary {
+    pub gross_stroke_m: f64,
+    pub net_stroke_m: f64,
+    pub fillage: f64,
+    pub fluid_load_n: f64,
+    pub intake_pressure_mpa: f64,
+    pub intake_pressure_psi: f64,
+    /// `full`, `fluid_pound` or `gas_interference`.
+    pub condition: &'static str,
+}
+
+/// Phase points of the card comparison.
+const COMPARE_POINTS: usize = 360;
+
+/// Value of a periodic series `v` sampled at `t` (period `period`) at time `x`, linear.
+fn periodic_at(t: &[f64], v: &[f64], period: f64, x: f64) -> f64 {
+    let n = t.len().min(v.len());
+    if n == 0 {
+        return f64::NAN;
+    }
+    let x = x.rem_euclid(period);
+    let k = t[..n].partition_point(|&ti| ti <= x);
+    let (i0, t0) = if k == 0 {
+        (n - 1, t[n - 1] - period)
+    } else {
+        (k - 1, t[k - 1])
+    };
+    let (i1, t1) = if k == n {
+        (0, t[0] + period)
+    } else {
+        (k, t[k])
+    };
+    let f = if t1 > t0 { (x - t0) / (t1 - t0) } else { 0.0 };
+    (1.0 - f) * v[i0] + f * v[i1]
+}
+
+/// RMS difference of the measured and predicted polished-rod loads (N, and % of the measured
+/// load range). Both cycles are resampled at 360 equal fractions of their own period; the
+/// measured card's first sample need not be the predictive cycle's top of the stroke, so the
+/// phase offset is the one that best matches the positions (least squares), and the loads are
+/// compared at it. NaN when a card has no samples or no load range.
+pub fn surface_rms_difference(card: &CardView) -> (f64, f64) {
+    let n = COMPARE_POINTS;
+    let sample = |t: &[f64], v: &[f64], period: f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| periodic_at(t, v, period, period * i as f64 / n as f64))
+            .collect()
+    };
+    let mp = sample(&card.time, &card.position, card.period);
+    let ml = sample(&card.time, &card.load, card.period);
+    let pp = sample(
+        &card.predicted_time,
+        &card.predicted_position,
+        card.predicted_period,
+    );
+    let pl = sample(
+        &card.predicted_time,
+        &card.predicted_load,
+        card.predicted_period,
+    );
+    let mismatch = |shift: usize| -> f64 {
+        (0..n)
+            .map(|i| (mp[i] - pp[(i + shift) % n]).powi(2))
+            .sum::<f64>()
+    };
+    let shift = (0..n)
+        .min_by(|&a, &b| mismatch(a).total_cmp(&mismatch(b)))
+        .unwrap_or(0);
+    let rms = ((0..n)
+        .map(|i| (ml[i] - pl[(i + shift) % n]).powi(2))
+        .sum::<f64>()
+        / n as f64)
+        .sqrt();
+    let (lo, hi) = min_max(&card.load);
+    let range = hi - lo;
+    let percent = if range > 0.0 {
+        100.0 * rms / range
+    } else {
+        f64::NAN
+    };
+    (rms, percent)
+}
+
+fn min_max(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        })
+}
+
+fn card_summary(c: &CardView) -> CardSummary {
+    let (rms, percent) = surface_rms_difference(c);
+    let (mlo, mhi) = min_max(&c.load);
+    let (plo, phi) = min_max(&c.predicted_load);
+    CardSummary {
+        file: c.file.display().to_string(),
+        samples: c.samples,
+        period_s: r(c.period),
+        measured_peak_load_n: r(mhi),
+        measured_min_load_n: r(mlo),
+        predicted_peak_load_n: r(phi),
+        predicted_min_load_n: r(plo),
+        rms_difference_n: r(rms),
+        rms_difference_percent: r(percent),
+        pump: c.analysis.map(|a| PumpSummary {
+            gross_stroke_m: r(a.gross_stroke_m),
+            net_stroke_m: r(a.net_stroke_m),
+            fillage: r(a.fillage),
+            fluid_load_n: r(a.fluid_load_n),
+            intake_pressure_mpa: r(a.intake_pressure_pa / 1e6),
+            intake_pressure_psi: r(a.intake_pressure_pa / PSI),
+            condition: match a.condition {
+                rodwear_card::PumpCondition::Full => "full",
+                rodwear_card::PumpCondition::FluidPound => "fluid_pound",
+                rodwear_card::PumpCondition::GasInterference => "gas_interference",
+            },
+        }),
+    }
+}
+
+/// Pa per ksi.
+const KSI: f64 = 1e3 * PSI;
+
+/// One taper's stresses (summary.json `taper_stress`): the keys of `rodwear longitudinal`'s
+/// `taper_stress`, with the stresses in ksi too and the over-limit flag.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TaperStressEntry {
+    /// 0 at the top.
+    pub taper: usize,
+    /// Distance of the taper's top along the string from the polished rod, m.
+    pub top_x_m: f64,
+    pub diameter_mm: f64,
+    pub diameter_in: f64,
+    pub grade: &'static str,
+    /// Minimum tensile strength T of the grade, MPa.
+    pub tensile_strength_mpa: f64,
+    pub service_factor: f64,
+    pub max_stress_mpa: f64,
+    pub min_stress_mpa: f64,
+    /// S_A = (T/4 + 0.5625 sigma_min) SF, MPa.
+    pub allowable_stress_mpa: f64,
+    pub max_stress_ksi: f64,
+    pub min_stress_ksi: f64,
+    pub allowable_stress_ksi: f64,
+    /// (sigma_max - sigma_min) / (S_A - sigma_min), percent; null when S_A <= sigma_min.
+    pub goodman_loading_percent: Option<f64>,
+    /// Loading above 100 % (or no allowable range at all).
+    pub overloaded: bool,
+}
+
+fn taper_entry(t: &rodwear_longitudinal::TaperStress, service_factor: f64) -> TaperStressEntry {
+    let loading = Some(100.0 * t.goodman_loading).filter(|v| v.is_finite());
+    TaperStressEntry {
+        taper: t.taper,
+        top_x_m: r(t.top_x_m),
+        diameter_mm: r(t.diameter_m * 1e3),
+        diameter_in: r(t.diameter_m / rodwear_well::units::INCH),
+        grade: t.grade.name(),
+        tensile_strength_mpa: r(t.grade.min_tensile_strength() / 1e6),
+        service_factor: r(service_factor),
+        max_stress_mpa: r(t.max_stress_pa / 1e6),
+        min_stress_mpa: r(t.min_stress_pa / 1e6),
+        allowable_stress_mpa: r(t.allowable_stress_pa / 1e6),
+        max_stress_ksi: r(t.max_stress_pa / KSI),
+        min_stress_ksi: r(t.min_stress_pa / KSI),
+        allowable_stress_ksi: r(t.allowable_stress_pa / KSI),
+        goodman_loading_percent: loading.map(r),
+        overloaded: loading.is_none_or(|l| l > 100.0),
+    }
 }
 
 fn section_of(sections: &[DeviationSection], md: f64) -> Option<usize> {
@@ -270,7 +469,13 @@ pub fn summarize(input: &ReportInput) -> Summary {
         } else {
             "predictive"
         },
-        card: input.options.card.as_ref().map(|p| p.display().to_string()),
+        card_file: input.options.card.as_ref().map(|p| p.display().to_string()),
+        card: input.card.as_ref().map(card_summary),
+        taper_stress: input
+            .taper_stress
+            .iter()
+            .map(|t| taper_entry(t, well.fluid.service_factor))
+            .collect(),
         year,
         tubing_life_years: wear.tubing_life_years.map(r),
         critical_md_m: crit.map(|c| r(c.md)),

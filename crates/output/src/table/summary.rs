@@ -105,10 +105,11 @@ pub struct SimulateSummary<'a> {
     /// Models 2 and 3 against model 1 (with --model all).
     pub comparison: Option<&'a ModelComparison>,
     /// What drove the transverse models: `"predictive"` (the longitudinal model of the well's
-    /// pumping unit) or `"card diagnostic"` (a measured surface card, `card`).
+    /// pumping unit) or `"card diagnostic"` (a measured surface card, `card_file`).
     pub axial_loading: &'static str,
-    /// The measured card's file when one drove the run.
-    pub card: Option<String>,
+    /// The measured card's file when one drove the run (the key `rodwear report`'s
+    /// summary.json has too).
+    pub card_file: Option<String>,
 }
 
 impl<'a> SimulateSummary<'a> {
@@ -127,7 +128,7 @@ impl<'a> SimulateSummary<'a> {
             } else {
                 "predictive"
             },
-            card: card.map(|p| p.display().to_string()),
+            card_file: card.map(|p| p.display().to_string()),
         }
     }
 

@@ -212,5 +212,7 @@ pub fn mock_input(with_guides: bool) -> ReportInput {
         },
         recommendation,
         guided,
+        taper_stress: Vec::new(),
+        card: None,
     }
 }
