@@ -29,9 +29,13 @@
 //! Expansion order (which fixes run numbers, shards and the rows of batch.csv): entries in the
 //! order written; inside an entry the wells outermost, then the sweep keys in the order written,
 //! the last one varying fastest. Precedence: `[defaults]` < the entry's own keys < its sweep.
-//! Reserved keys in an entry: `id`, `well`, `cycles`, `sweep`; everything else is an override.
+//! Reserved keys in an entry: `id`, `well`, `cycles`, `card`, `sweep`; everything else is an
+//! override. `card = "cards/a.csv"` (relative to the manifest's folder, as `well`): a measured
+//! surface card whose diagnostic drives the run's wear model (`rodwear_sim::SimOptions::card`);
+//! a card that cannot be read or fails its checks is a manifest error (exit 2).
 //!
-//! **CSV** (`.csv`): a header naming `well` (required), optionally `id` and `cycles`, and any
+//! **CSV** (`.csv`): a header naming `well` (required), optionally `id`, `cycles` and `card`,
+//! and any
 //! override keys (`unit.stroke`, `rods[1].diameter`); one run per row. An empty cell leaves the
 //! well's value. A cell is read as a TOML value when it is one (`3`, `0.3`, `true`, `"6 m"`),
 //! otherwise as a string (`5 m`). Blank lines and lines starting with `#` are skipped.
@@ -96,6 +100,11 @@ pub struct RunSpec {
     /// The well as written in the manifest.
     pub well_label: String,
     pub cycles: Cycles,
+    /// A measured surface card whose diagnostic drives the run's wear model instead of the
+    /// predictive longitudinal model, resolved against the manifest's folder as the well is.
+    pub card: Option<PathBuf>,
+    /// The card as written in the manifest.
+    pub card_label: Option<String>,
     /// In order of application: defaults, the entry's keys, its sweep values.
     pub overrides: Vec<Override>,
     /// The manifest file and the line of the entry, for messages.
@@ -278,6 +287,7 @@ impl Manifest {
             let mut id = None;
             let mut wells: Vec<String> = Vec::new();
             let mut run_cycles = cycles;
+            let mut card: Option<String> = None;
             let mut fixed: Vec<Override> = Vec::new();
             let mut sweep: Vec<(KeyPath, Vec<toml::Value>, usize)> = Vec::new();
             for e in entry {
@@ -313,6 +323,19 @@ impl Manifest {
                         }
                     },
                     "cycles" => run_cycles = cycles_of(&e, path)?,
+                    "card" => match &e.node {
+                        Node::Leaf(toml::Value::String(c)) if !c.is_empty() => {
+                            card = Some(c.clone())
+                        }
+                        _ => {
+                            return Err(err_at(
+                                path,
+                                e.line,
+                                "card",
+                                "must be the path of a card file (a string)",
+                            ))
+                        }
+                    },
                     "sweep" => match e.node {
                         Node::Table(t) => {
                             let mut leaves = Vec::new();
@@ -375,7 +398,15 @@ impl Manifest {
                 }
             }
             builder.add_entry(
-                base, line, id, &wells, run_cycles, &defaults, &fixed, &sweep,
+                base,
+                line,
+                id,
+                &wells,
+                run_cycles,
+                card.as_deref(),
+                &defaults,
+                &fixed,
+                &sweep,
             )?;
         }
         builder.finish()
@@ -413,7 +444,7 @@ impl Manifest {
                     if cols[..i].contains(c) {
                         return Err(err_at(path, line, c, "column named twice"));
                     }
-                    if !matches!(c.as_str(), "id" | "well" | "cycles") {
+                    if !matches!(c.as_str(), "id" | "well" | "cycles" | "card") {
                         KeyPath::parse(c).map_err(|e| err_at(path, line, c, &e.to_string()))?;
                     }
                 }
@@ -430,6 +461,7 @@ impl Manifest {
             };
             let mut id = None;
             let mut well = None;
+            let mut card = None;
             let mut cycles = Cycles::Periodic;
             let mut fixed = Vec::new();
             for (col, cell) in columns.iter().zip(record.iter()) {
@@ -439,6 +471,7 @@ impl Manifest {
                 match col.as_str() {
                     "id" => id = Some((cell.to_string(), line)),
                     "well" => well = Some(cell.to_string()),
+                    "card" => card = Some(cell.to_string()),
                     "cycles" => {
                         cycles = parse_cycles_str(cell)
                             .ok_or_else(|| err_at(path, line, "cycles", CYCLES_MESSAGE))?
@@ -457,7 +490,17 @@ impl Manifest {
             let Some(well) = well else {
                 return Err(err_at(path, line, "well", "this run names no well"));
             };
-            builder.add_entry(base, line, id, &[well], cycles, &[], &fixed, &[])?;
+            builder.add_entry(
+                base,
+                line,
+                id,
+                &[well],
+                cycles,
+                card.as_deref(),
+                &[],
+                &fixed,
+                &[],
+            )?;
         }
         if header.is_none() || builder.runs.is_empty() {
             return Err(InputError::new(path, "the manifest defines no runs"));
@@ -478,6 +521,9 @@ impl Manifest {
     pub fn input_value(&self, run: &RunSpec, column: &str) -> String {
         if column == "cycles" {
             return run.cycles.to_string();
+        }
+        if column == "card" {
+            return run.card_label.clone().unwrap_or_default();
         }
         run.effective_overrides()
             .into_iter()
@@ -719,6 +765,7 @@ impl<'a> Builder<'a> {
         id: Option<(String, usize)>,
         wells: &[String],
         cycles: Cycles,
+        card: Option<&str>,
         defaults: &[Override],
         fixed: &[Override],
         sweep: &[(KeyPath, Vec<toml::Value>, usize)],
@@ -763,7 +810,7 @@ impl<'a> Builder<'a> {
                         given.clone()
                     }
                 }
-                None => default_id(w, overrides.iter().skip(defaults.len())),
+                None => default_id(w, card, overrides.iter().skip(defaults.len())),
             };
             if let Some(prev) = self.ids.get(&run_id) {
                 return Err(err_at(
@@ -785,6 +832,8 @@ impl<'a> Builder<'a> {
                 well: base.join(w),
                 well_label: w.clone(),
                 cycles,
+                card: card.map(|c| base.join(c)),
+                card_label: card.map(str::to_string),
                 overrides,
                 manifest: self.path.to_path_buf(),
                 line,
@@ -818,6 +867,13 @@ impl<'a> Builder<'a> {
         {
             varying.push("cycles".to_string());
         }
+        if manifest
+            .runs
+            .iter()
+            .any(|r| r.card_label != manifest.runs[0].card_label)
+        {
+            varying.push("card".to_string());
+        }
         for k in keys {
             let first = manifest.input_value(&manifest.runs[0], &k);
             if manifest
@@ -836,6 +892,10 @@ impl<'a> Builder<'a> {
             h.field(&r.id);
             h.field(&r.well_label);
             h.field(&r.cycles.to_string());
+            if let Some(card) = &r.card_label {
+                h.field("card");
+                h.field(card);
+            }
             for (k, v) in r.effective_overrides() {
                 h.field(&k.to_string());
                 h.field(&v.to_string());
@@ -875,7 +935,11 @@ fn sanitize(s: &str) -> String {
 /// `paper-example`, or `paper-example_unit.stroke=5_m_transverse.model=3` for a run with its
 /// own overrides (the manifest-wide `[defaults]` are left out). Stable when runs are added to
 /// the manifest, so a resumed batch finds its folders. Long ids are cut and get a hash suffix.
-fn default_id<'o>(well: &str, own: impl Iterator<Item = &'o Override>) -> String {
+fn default_id<'o>(
+    well: &str,
+    card: Option<&str>,
+    own: impl Iterator<Item = &'o Override>,
+) -> String {
     let p = Path::new(well);
     let name = if p
         .extension()
@@ -903,6 +967,15 @@ fn default_id<'o>(well: &str, own: impl Iterator<Item = &'o Override>) -> String
         id.push_str(&sanitize(&dotted.join(".")));
         id.push('=');
         id.push_str(&sanitize(&display_value(&o.value)));
+    }
+    if let Some(card) = card {
+        // The card's file name: runs of one well with different cards get different ids.
+        let p = Path::new(card);
+        let stem = p
+            .file_stem()
+            .map_or_else(|| card.to_string(), |n| n.to_string_lossy().into_owned());
+        id.push_str("_card=");
+        id.push_str(&sanitize(&stem));
     }
     if id.len() > 120 {
         let mut h = Sha256::new();
@@ -1077,5 +1150,37 @@ unit.speed = ["6 spm", "8 spm"]
         let c = parse("[[run]]\nwell = \"x\"\nunit.stroke = \"6 m\"\n").unwrap();
         assert_eq!(a.fingerprint, b.fingerprint);
         assert_ne!(a.fingerprint, c.fingerprint);
+    }
+
+    #[test]
+    fn a_card_is_resolved_like_the_well_and_names_its_run() {
+        let m = parse("[[run]]\nwell = \"w\"\n[[run]]\nwell = \"w\"\ncard = \"cards/march.csv\"\n")
+            .unwrap();
+        assert_eq!(m.runs[0].card, None);
+        assert_eq!(
+            m.runs[1].card.as_deref(),
+            Some(Path::new("/base/cards/march.csv"))
+        );
+        assert_eq!(m.runs[1].card_label.as_deref(), Some("cards/march.csv"));
+        // Two runs of one well apart only by the card get ids of their own.
+        assert_eq!(m.runs[1].id, "w_card=march");
+        assert_eq!(m.varying, ["card"]);
+        assert_eq!(m.input_value(&m.runs[1], "card"), "cards/march.csv");
+        assert_eq!(m.input_value(&m.runs[0], "card"), "");
+        let other =
+            parse("[[run]]\nwell = \"w\"\n[[run]]\nwell = \"w\"\ncard = \"cards/april.csv\"\n")
+                .unwrap();
+        assert_ne!(m.fingerprint, other.fingerprint);
+        let e = parse("[[run]]\nwell = \"w\"\ncard = 3\n").unwrap_err();
+        assert_eq!((e.line, e.field.as_deref()), (Some(3), Some("card")), "{e}");
+        let csv = Manifest::parse_csv(
+            "well,card\nw,\nw,c/a.csv\n",
+            Path::new("m.csv"),
+            Path::new("d"),
+        )
+        .unwrap();
+        assert_eq!(csv.runs[0].card, None);
+        assert_eq!(csv.runs[1].card.as_deref(), Some(Path::new("d/c/a.csv")));
+        assert!(csv.runs[1].overrides.is_empty(), "card is not an override");
     }
 }

@@ -9,7 +9,13 @@
 //!
 //! The run's fingerprint text ([`crate::Prepared::inputs`]) is the well.toml text that was
 //! parsed plus every file the parser read for it (survey, measured motion), plus the run
-//! options: change any of them and the run is recomputed on the next invocation.
+//! options, and the text of the run's measured card (manifest `card`): change any of them and
+//! the run is recomputed on the next invocation.
+//!
+//! A run with a card plays back the card's diagnostic instead of the predictive longitudinal
+//! model (`rodwear_sim::SimOptions::card`). The card is read against the run's well (after
+//! overrides: its unit gives the period of a card without a time column); a card that cannot
+//! be read or fails its checks is a manifest error, found by [`Runner::check`] before any run.
 //!
 //! Files of a run folder (all deterministic, no timings, so they are byte-identical whatever
 //! `--jobs`): `summary.json`, `nodes.csv` (per-node statistics of the recorded cycle),
@@ -76,8 +82,44 @@ fn within(field: &str, key: &str) -> bool {
             .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
 }
 
+/// What [`SimRunner::execute`] runs: the well after overrides and the run's card.
+#[derive(Debug, Clone)]
+pub struct SimInputs {
+    pub well: Well,
+    pub card: Option<rodwear_card::SurfaceCard>,
+}
+
+/// The field of a card's error as [`SimRunner::prepare`] reports it: the manifest line's
+/// `card`, the card's own error (file:line: column: message) in the message.
+const CARD_FIELD: &str = "card";
+
+/// Read `spec`'s card against `well`: its text (for the fingerprint) and the card, or the
+/// manifest error naming the manifest line and the card's own file, line and column.
+fn read_card(
+    spec: &RunSpec,
+    path: &Path,
+    well: &Well,
+) -> Result<(String, rodwear_card::SurfaceCard), InputError> {
+    let manifest_err = |message: String| {
+        InputError::new(&spec.manifest, message)
+            .at_line(spec.line)
+            .field(CARD_FIELD)
+    };
+    let text = fs::read(path)
+        .map_err(|e| manifest_err(format!("cannot read the card {}: {e}", path.display())))?;
+    let text = String::from_utf8(text).map_err(|_| {
+        manifest_err(format!(
+            "{}: the card is not UTF-8 text (a CSV of position and load)",
+            path.display()
+        ))
+    })?;
+    let card = rodwear_card::parse_card(&text, path, &well.unit)
+        .map_err(|e| manifest_err(format!("bad card: {e}")))?;
+    Ok((text, card))
+}
+
 impl Runner for SimRunner {
-    type Payload = Well;
+    type Payload = SimInputs;
 
     /// Manifest-level check run before any run starts: a key that well.toml does not have
     /// (a typo such as `transverse.modle`) would fail every run the same way, so it is a
@@ -101,9 +143,18 @@ impl Runner for SimRunner {
                 }
             }
         }
+        // Every card, read against its run's well: a bad card stops the batch. (A run whose
+        // well itself fails keeps its own failure; its card cannot be checked without it.)
+        for spec in manifest.runs.iter().filter(|s| s.card.is_some()) {
+            if let Err(RunError::Input(e)) = self.prepare(spec) {
+                if e.file == spec.manifest && e.field.as_deref() == Some(CARD_FIELD) {
+                    return Err(e);
+                }
+            }
+        }
         Ok(())
     }
-    fn prepare(&self, spec: &RunSpec) -> Result<Prepared<Well>, RunError> {
+    fn prepare(&self, spec: &RunSpec) -> Result<Prepared<SimInputs>, RunError> {
         if !spec.well.exists() {
             return Err(RunError::Input(InputError::new(
                 &spec.well,
@@ -168,9 +219,17 @@ impl Runner for SimRunner {
         for (name, contents) in &files {
             inputs.push_str(&format!("--- {name} ---\n{contents}\n"));
         }
+        let card = match (&spec.card, &spec.card_label) {
+            (Some(path), Some(label)) => {
+                let (text, card) = read_card(spec, path, &well).map_err(RunError::Input)?;
+                inputs.push_str(&format!("--- card {label} ---\n{text}\n"));
+                Some(card)
+            }
+            _ => None,
+        };
         Ok(Prepared {
             inputs,
-            payload: well,
+            payload: SimInputs { well, card },
         })
     }
 
@@ -187,8 +246,15 @@ impl Runner for SimRunner {
         })
     }
 
-    fn execute(&self, spec: &RunSpec, well: Well, dir: &Path) -> Result<RunMetrics, RunError> {
-        let opts = self.options_for(spec);
+    fn execute(
+        &self,
+        spec: &RunSpec,
+        inputs: SimInputs,
+        dir: &Path,
+    ) -> Result<RunMetrics, RunError> {
+        let SimInputs { well, card } = inputs;
+        let mut opts = self.options_for(spec);
+        opts.card = card;
         let result = rodwear_sim::run(&well, &opts, &mut |_| {})
             .map_err(|e| RunError::Simulation(e.to_string()))?;
         let metrics = metrics_of(&result)?;
@@ -299,6 +365,10 @@ struct Summary<'a> {
     max_coupling_side_load_n: f64,
     max_rod_side_load_n: f64,
     impacts: u64,
+    /// `predictive` or `card diagnostic` (batch.csv's `axial_loading`).
+    axial_loading: &'static str,
+    /// The manifest's card, as written (null without one).
+    card_file: Option<&'a str>,
 }
 
 fn write_outputs(
@@ -330,6 +400,8 @@ fn write_outputs(
         max_coupling_side_load_n: max_of(&r.coupling_side_loads),
         max_rod_side_load_n: max_of(&r.rod_side_loads),
         impacts: r.impacts,
+        axial_loading: crate::table::axial_loading(spec),
+        card_file: spec.card_label.as_deref(),
     };
     fs::write(
         dir.join("summary.json"),

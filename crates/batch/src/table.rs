@@ -4,7 +4,8 @@
 //! written in the manifest), one column per input that differs between runs (the manifest's
 //! value as written, empty where the well's own value is used), what the run ran with
 //! (`model`, `cycles_run`, `period_s`, `time_step_s`: the effective values, whether the
-//! manifest or the well set them), `tubing_life_years`,
+//! manifest or the well set them; `axial_loading`: `predictive` or `card diagnostic`, with a
+//! manifest `card`), `tubing_life_years`,
 //! `critical_md_m`, `peak_polished_rod_load_n`, `max_side_load_n`, `status` (`ok`, `failed`,
 //! `skipped` = reused from an earlier invocation with unchanged inputs), `error`, and
 //! `wall_time_s` (time the simulation took when it was computed). Numbers are written with
@@ -79,6 +80,16 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// batch.csv's `axial_loading` of a run: `card diagnostic` with a manifest `card`,
+/// `predictive` without.
+pub fn axial_loading(spec: &crate::manifest::RunSpec) -> &'static str {
+    if spec.card.is_some() {
+        "card diagnostic"
+    } else {
+        "predictive"
+    }
+}
+
 /// batch.csv text for these records (any order; written in manifest order).
 pub fn batch_csv(manifest: &Manifest, records: &[RunRecord]) -> Result<Vec<u8>, BatchError> {
     let mut sorted: Vec<&RunRecord> = records.iter().collect();
@@ -110,6 +121,7 @@ pub fn batch_csv(manifest: &Manifest, records: &[RunRecord]) -> Result<Vec<u8>, 
                     s.cycles_run.to_string(),
                     fmt_num(s.period_s),
                     fmt_num(s.time_step_s),
+                    axial_loading(spec).to_string(),
                 ]);
                 row.extend(
                     m.columns()
@@ -117,7 +129,7 @@ pub fn batch_csv(manifest: &Manifest, records: &[RunRecord]) -> Result<Vec<u8>, 
                         .map(|(_, v)| v.map(fmt_num).unwrap_or_default()),
                 );
             }
-            None => row.extend((0..8).map(|_| String::new())),
+            None => row.extend((0..9).map(|_| String::new())),
         }
         row.push(r.status.as_str().into());
         row.push(r.error.clone().unwrap_or_default());
@@ -217,11 +229,20 @@ mod tests {
             max_side_load_n: 1.0,
         };
         let names: Vec<&str> = m.columns().iter().map(|c| c.0).collect();
-        let documented: Vec<&str> = BATCH_COLUMNS[7..11].iter().map(|c| c.name).collect();
+        let documented: Vec<&str> = BATCH_COLUMNS[8..12].iter().map(|c| c.name).collect();
         assert_eq!(names, documented);
-        let settings: Vec<&str> = BATCH_COLUMNS[3..7].iter().map(|c| c.name).collect();
-        assert_eq!(settings, ["model", "cycles_run", "period_s", "time_step_s"]);
-        assert_eq!(BATCH_COLUMNS[13].name, TIMING_COLUMNS[0]);
-        assert_eq!(BATCH_COLUMNS.len(), 14);
+        let settings: Vec<&str> = BATCH_COLUMNS[3..8].iter().map(|c| c.name).collect();
+        assert_eq!(
+            settings,
+            [
+                "model",
+                "cycles_run",
+                "period_s",
+                "time_step_s",
+                "axial_loading"
+            ]
+        );
+        assert_eq!(BATCH_COLUMNS[14].name, TIMING_COLUMNS[0]);
+        assert_eq!(BATCH_COLUMNS.len(), 15);
     }
 }

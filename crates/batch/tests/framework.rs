@@ -73,6 +73,7 @@ fn results_are_the_fake_physics_in_manifest_order() {
             "cycles_run",
             "period_s",
             "time_step_s",
+            "axial_loading",
             "tubing_life_years",
             "critical_md_m",
             "peak_polished_rod_load_n",
@@ -89,9 +90,10 @@ fn results_are_the_fake_physics_in_manifest_order() {
     assert_eq!(&row[5..7], ["1", "1"]);
     assert_eq!(row[7].parse::<f64>().unwrap().to_bits(), 7.5f64.to_bits());
     assert_eq!(row[8], "0.001");
-    let life: f64 = row[9].parse().unwrap();
+    assert_eq!(row[9], "predictive", "no card in the manifest");
+    let life: f64 = row[10].parse().unwrap();
     assert_eq!(life.to_bits(), (100.0f64 / 40.0).to_bits());
-    assert_eq!(row[13], "ok");
+    assert_eq!(row[14], "ok");
     assert_eq!(rows[13][1], "b-slow");
     assert_eq!(
         &rows[13][3..5],
