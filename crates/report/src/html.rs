@@ -391,7 +391,11 @@ pub fn render(input: &ReportInput, s: &Summary) -> String {
         .line("surface", thin(&surf, MAX_POINTS))
         .size(520.0, 380.0)
         .to_svg(),
-        "Polished-rod load against position over one periodic cycle of the longitudinal model.",
+        if input.card.is_some() {
+            "Polished-rod load against position of the cycle the transverse models played back: the measured card's diagnostic."
+        } else {
+            "Polished-rod load against position over one periodic cycle of the longitudinal model."
+        },
     );
     figure(
         &mut o,
