@@ -144,6 +144,25 @@ fn a_report_driven_by_a_card_compares_it_with_the_model_and_shows_the_rod_stress
     println!("loads x 1.1: RMS difference {pct} % (expected about {expected:.2} %)");
     assert!(pct > 3.0 && pct > 5.0 * own, "{pct} vs {own}");
     assert!((pct / expected - 1.0).abs() < 0.05, "{pct} vs {expected}");
+    // And through the whole pipeline: the scaled card read, diagnosed and driving the run.
+    let heavy = dir.path().join("heavy.csv");
+    write_card(&heavy, &cycle, 1.1);
+    let opts = PipelineOptions {
+        card: Some(rodwear_card::read_card(&heavy, &w.unit).unwrap()),
+        ..opts
+    };
+    let heavy_input = prepare(&w, &opts, &mut |_| {}).unwrap();
+    let hs = summarize(&heavy_input);
+    let full = hs.card.as_ref().unwrap().rms_difference_percent;
+    assert!((full / expected - 1.0).abs() < 0.05, "{full} vs {expected}");
+    // Heavier loads along the string: more side load, a shorter life than the model's own card.
+    let life = |s: &rodwear_report::Summary| s.tubing_life_years.unwrap();
+    assert!(
+        life(&hs) < life(&files.summary),
+        "{} vs {}",
+        life(&hs),
+        life(&files.summary)
+    );
 
     // Rod stress: the top taper's maximum is the peak polished-rod load over the top rod's
     // area; the loading is the modified Goodman formula of the table's own numbers.
