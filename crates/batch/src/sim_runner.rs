@@ -105,12 +105,11 @@ fn read_card(
             .at_line(spec.line)
             .field(CARD_FIELD)
     };
-    let text = fs::read(path)
-        .map_err(|e| manifest_err(format!("cannot read the card {}: {e}", path.display())))?;
-    let text = String::from_utf8(text).map_err(|_| {
+    let text = fs::read_to_string(path).map_err(|e| {
         manifest_err(format!(
-            "{}: the card is not UTF-8 text (a CSV of position and load)",
-            path.display()
+            "cannot read the card {}: {}",
+            path.display(),
+            rodwear_well::error::read_failure(&e)
         ))
     })?;
     let card = rodwear_card::parse_card(&text, path, &well.unit)
