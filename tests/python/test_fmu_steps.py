@@ -188,9 +188,8 @@ def test_one_long_step_lands_on_the_constant_step_state(fmu, reference):
     )
 
 
-def test_a_huge_step_is_refused_at_once_saying_how_long_a_step_may_be(fmu):
-    """doStep(0, 1e9) returns fmi2Error within a second (no work done), the logged message
-    gives the limit, and the instance can be reset and run."""
+def logged_instance(fmu, name):
+    """An instantiated FMU2Slave whose logged messages (logging on) go to the returned list."""
     from ctypes import byref
     from fmpy import calloc, free
     from fmpy.fmi2 import (
@@ -212,9 +211,19 @@ def test_a_huge_step_is_refused_at_once_saying_how_long_a_step_may_be(fmu):
         guid=md.guid,
         unzipDirectory=d,
         modelIdentifier=md.coSimulation.modelIdentifier,
-        instanceName="huge",
+        instanceName=name,
     )
     s.instantiate(callbacks=callbacks, loggingOn=True)
+    # keep the callbacks alive as long as the instance
+    s._rodwear_callbacks = callbacks
+    return s, log
+
+
+def test_a_huge_step_is_refused_at_once_saying_how_long_a_step_may_be(fmu):
+    """doStep(0, 1e9) returns fmi2Error within a second (no work done), the logged message
+    gives the limit, and the instance can be reset and run."""
+    md, _ = fmu
+    s, log = logged_instance(fmu, "huge")
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     s.exitInitializationMode()
@@ -237,30 +246,8 @@ def test_a_huge_step_is_refused_at_once_saying_how_long_a_step_may_be(fmu):
 def test_an_input_jump_faster_than_any_unit_is_refused_naming_the_time(fmu):
     """A 1 m jump of the input within a 10 ms step asks for 100 m/s of the polished rod:
     fmi2Error at that step, with the speed and the time in the message, no diverged solver."""
-    from ctypes import byref
-    from fmpy import calloc, free
-    from fmpy.fmi2 import (
-        fmi2CallbackAllocateMemoryTYPE,
-        fmi2CallbackFreeMemoryTYPE,
-        fmi2CallbackFunctions,
-        fmi2CallbackLoggerTYPE,
-    )
-    from fmpy.logging import addLoggerProxy
-
-    md, d = fmu
-    log = []
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: log.append(msg.decode()))
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(callbacks))
-    s = FMU2Slave(
-        guid=md.guid,
-        unzipDirectory=d,
-        modelIdentifier=md.coSimulation.modelIdentifier,
-        instanceName="jump",
-    )
-    s.instantiate(callbacks=callbacks)
+    md, _ = fmu
+    s, log = logged_instance(fmu, "jump")
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s.setupExperiment(startTime=0.0)
     s.setBoolean([vr["use_internal_unit"]], [False])

@@ -140,7 +140,7 @@ pub struct Summary {
     pub card: Option<CardSummary>,
     /// Stress at the top of each taper over the predictive model's periodic cycle and the
     /// API RP 11BR modified Goodman loading.
-    pub taper_stress: Vec<TaperStressEntry>,
+    pub taper_stress: Vec<rodwear_output::table::TaperStressRow>,
     /// Operating years the wall loss refers to.
     pub year: f64,
     /// Years until the first groove reaches the allowed wall loss (null: no wear).
@@ -320,57 +320,6 @@ fn card_summary(c: &CardView) -> CardSummary {
     }
 }
 
-/// Pa per ksi.
-const KSI: f64 = 1e3 * PSI;
-
-/// One taper's stresses (summary.json `taper_stress`): the keys of `rodwear longitudinal`'s
-/// `taper_stress`, with the stresses in ksi too and the over-limit flag.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TaperStressEntry {
-    /// 0 at the top.
-    pub taper: usize,
-    /// Distance of the taper's top along the string from the polished rod, m.
-    pub top_x_m: f64,
-    pub diameter_mm: f64,
-    pub diameter_in: f64,
-    pub grade: &'static str,
-    /// Minimum tensile strength T of the grade, MPa.
-    pub tensile_strength_mpa: f64,
-    pub service_factor: f64,
-    pub max_stress_mpa: f64,
-    pub min_stress_mpa: f64,
-    /// S_A = (T/4 + 0.5625 sigma_min) SF, MPa.
-    pub allowable_stress_mpa: f64,
-    pub max_stress_ksi: f64,
-    pub min_stress_ksi: f64,
-    pub allowable_stress_ksi: f64,
-    /// (sigma_max - sigma_min) / (S_A - sigma_min), percent; null when S_A <= sigma_min.
-    pub goodman_loading_percent: Option<f64>,
-    /// Loading above 100 % (or no allowable range at all).
-    pub overloaded: bool,
-}
-
-fn taper_entry(t: &rodwear_longitudinal::TaperStress, service_factor: f64) -> TaperStressEntry {
-    let loading = Some(100.0 * t.goodman_loading).filter(|v| v.is_finite());
-    TaperStressEntry {
-        taper: t.taper,
-        top_x_m: r(t.top_x_m),
-        diameter_mm: r(t.diameter_m * 1e3),
-        diameter_in: r(t.diameter_m / rodwear_well::units::INCH),
-        grade: t.grade.name(),
-        tensile_strength_mpa: r(t.grade.min_tensile_strength() / 1e6),
-        service_factor: r(service_factor),
-        max_stress_mpa: r(t.max_stress_pa / 1e6),
-        min_stress_mpa: r(t.min_stress_pa / 1e6),
-        allowable_stress_mpa: r(t.allowable_stress_pa / 1e6),
-        max_stress_ksi: r(t.max_stress_pa / KSI),
-        min_stress_ksi: r(t.min_stress_pa / KSI),
-        allowable_stress_ksi: r(t.allowable_stress_pa / KSI),
-        goodman_loading_percent: loading.map(r),
-        overloaded: loading.is_none_or(|l| l > 100.0),
-    }
-}
-
 fn section_of(sections: &[DeviationSection], md: f64) -> Option<usize> {
     sections
         .iter()
@@ -474,7 +423,7 @@ pub fn summarize(input: &ReportInput) -> Summary {
         taper_stress: input
             .taper_stress
             .iter()
-            .map(|t| taper_entry(t, well.fluid.service_factor))
+            .map(|t| rodwear_output::table::TaperStressRow::new(t, well.fluid.service_factor, r))
             .collect(),
         year,
         tubing_life_years: wear.tubing_life_years.map(r),

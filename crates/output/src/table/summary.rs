@@ -177,13 +177,15 @@ pub struct LongitudinalSummary<'a> {
     pub notes: &'static str,
 }
 
-/// One taper's stresses over the periodic cycle (summary.json `taper_stress`).
-#[derive(Debug, Clone, serde::Serialize)]
+/// One taper's stresses over the periodic cycle (summary.json `taper_stress` of
+/// `longitudinal` and `report`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TaperStressRow {
     /// 0 at the top.
     pub taper: usize,
     /// Distance of the taper's top along the string from the polished rod, m.
     pub top_x_m: f64,
+    pub diameter_mm: f64,
     pub diameter_in: f64,
     pub grade: &'static str,
     /// Minimum tensile strength T of the grade, MPa.
@@ -193,29 +195,50 @@ pub struct TaperStressRow {
     pub min_stress_mpa: f64,
     /// Allowable stress S_A = (T/4 + 0.5625 sigma_min) SF, MPa.
     pub allowable_stress_mpa: f64,
+    pub max_stress_ksi: f64,
+    pub min_stress_ksi: f64,
+    pub allowable_stress_ksi: f64,
     /// (sigma_max - sigma_min) / (S_A - sigma_min), percent; null when S_A <= sigma_min
     /// (overloaded at any range).
     pub goodman_loading_percent: Option<f64>,
+    /// Loading above 100 % (or no allowable range at all).
+    pub overloaded: bool,
 }
 
 impl TaperStressRow {
-    /// The rows of every taper of `well` over the cycle.
+    /// The rows of every taper of `well` over the cycle, full precision.
     pub fn of(well: &Well, c: &PeriodicCycle) -> Vec<TaperStressRow> {
         rodwear_longitudinal::taper_stresses(well, c)
-            .into_iter()
-            .map(|t| TaperStressRow {
-                taper: t.taper,
-                top_x_m: t.top_x_m,
-                diameter_in: t.diameter_m / rodwear_well::units::INCH,
-                grade: t.grade.name(),
-                tensile_strength_mpa: t.grade.min_tensile_strength() / 1e6,
-                service_factor: well.fluid.service_factor,
-                max_stress_mpa: t.max_stress_pa / 1e6,
-                min_stress_mpa: t.min_stress_pa / 1e6,
-                allowable_stress_mpa: t.allowable_stress_pa / 1e6,
-                goodman_loading_percent: Some(100.0 * t.goodman_loading).filter(|v| v.is_finite()),
-            })
+            .iter()
+            .map(|t| Self::new(t, well.fluid.service_factor, |v| v))
             .collect()
+    }
+
+    /// One taper's row, every number passed through `round` (the report rounds once).
+    pub fn new(
+        t: &rodwear_longitudinal::TaperStress,
+        service_factor: f64,
+        round: impl Fn(f64) -> f64,
+    ) -> TaperStressRow {
+        const KSI: f64 = 1e3 * rodwear_well::units::PSI;
+        let loading = Some(100.0 * t.goodman_loading).filter(|v| v.is_finite());
+        TaperStressRow {
+            taper: t.taper,
+            top_x_m: round(t.top_x_m),
+            diameter_mm: round(t.diameter_m * 1e3),
+            diameter_in: round(t.diameter_m / rodwear_well::units::INCH),
+            grade: t.grade.name(),
+            tensile_strength_mpa: round(t.grade.min_tensile_strength() / 1e6),
+            service_factor: round(service_factor),
+            max_stress_mpa: round(t.max_stress_pa / 1e6),
+            min_stress_mpa: round(t.min_stress_pa / 1e6),
+            allowable_stress_mpa: round(t.allowable_stress_pa / 1e6),
+            max_stress_ksi: round(t.max_stress_pa / KSI),
+            min_stress_ksi: round(t.min_stress_pa / KSI),
+            allowable_stress_ksi: round(t.allowable_stress_pa / KSI),
+            goodman_loading_percent: loading.map(&round),
+            overloaded: loading.is_none_or(|l| l > 100.0),
+        }
     }
 }
 
