@@ -74,7 +74,15 @@ pub fn diagnose(
     opts: DiagnosticOptions,
 ) -> Result<Diagnosis, CardError> {
     let diag = Diagnostic::new(well, trajectory, opts)?;
-    let downhole = diag.run(card)?;
+    // A card the string cannot produce (loads far too large for its rods, a load cell in
+    // the wrong unit) makes the march diverge: that is the card's fault, named by its file.
+    let downhole = diag.run(card).map_err(|e| match e {
+        CardError::Diverged { .. } => CardError::Input(rodwear_well::InputError::new(
+            &card.source,
+            format!("{e}: not a card this rod string can produce"),
+        )),
+        other => other,
+    })?;
     let analysis = analyse_pump_card(
         &downhole.pump_position,
         &downhole.pump_load,

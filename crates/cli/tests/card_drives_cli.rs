@@ -153,3 +153,41 @@ fn report_with_a_card_says_what_drove_the_wear() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--card"));
 }
+
+/// Loads a hundred times the model's on s-shaped: the downward march diverges. That is the
+/// card's fault (a load cell in the wrong unit, another well's card): exit 2 naming the card,
+/// no output, for `card` and `simulate` alike.
+#[test]
+fn a_card_the_string_cannot_produce_is_bad_input_naming_the_card() {
+    let dir = tempfile::tempdir().unwrap();
+    let card = dir.path().join("card.csv");
+    write_card(&card);
+    let text = std::fs::read_to_string(&card).unwrap();
+    let mut lines = text.lines();
+    let mut scaled = format!("{}\n", lines.next().unwrap());
+    for l in lines {
+        let c: Vec<&str> = l.split(',').collect();
+        let load: f64 = c[2].parse().unwrap();
+        scaled.push_str(&format!("{},{},{:.1}\n", c[0], c[1], 100.0 * load));
+    }
+    std::fs::write(&card, scaled).unwrap();
+    for cmd in ["card", "simulate"] {
+        let out = dir.path().join(cmd);
+        let o = Command::new(env!("CARGO_BIN_EXE_rodwear"))
+            .arg(cmd)
+            .arg(well())
+            .arg("--card")
+            .arg(&card)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(
+            err.contains("card.csv") && err.contains("not a card this rod string can produce"),
+            "{cmd}: {err}"
+        );
+        assert!(!out.exists(), "{cmd} wrote output");
+    }
+}
