@@ -176,11 +176,7 @@ impl DownholeCard {
     /// force is the true force): the physical effective force jumps by `p_wh A` there.
     pub fn force_at(&self, x: f64, t: f64) -> f64 {
         let nt = self.times.len();
-        let dt = self.period / nt as f64;
-        let r = t.rem_euclid(self.period) / dt;
-        let n0 = (r.floor() as usize).min(nt - 1);
-        let f = r - n0 as f64;
-        let n1 = (n0 + 1) % nt;
+        let (n0, n1, f) = periodic_columns(nt, self.period, t);
         let nx = self.x.len();
         let k = self.x.partition_point(|&xi| xi <= x).clamp(1, nx - 1);
         let g = ((x - self.x[k - 1]) / (self.x[k] - self.x[k - 1])).clamp(0.0, 1.0);
@@ -205,12 +201,17 @@ impl DownholeCard {
     }
 }
 
+/// The two columns around time `t` of a periodic grid of `n` > 0 uniform points over
+/// `period`, and the weight of the later one: the value at `t` is `(1 - f) v[n0] + f v[n1]`.
+pub fn periodic_columns(n: usize, period: f64, t: f64) -> (usize, usize, f64) {
+    let r = t.rem_euclid(period) / (period / n as f64);
+    let n0 = (r.floor() as usize).min(n - 1);
+    (n0, (n0 + 1) % n, r - n0 as f64)
+}
+
 fn periodic_lerp(v: &[f64], period: f64, t: f64) -> f64 {
-    let nt = v.len();
-    let r = t.rem_euclid(period) / (period / nt as f64);
-    let n0 = (r.floor() as usize).min(nt - 1);
-    let f = r - n0 as f64;
-    (1.0 - f) * v[n0] + f * v[(n0 + 1) % nt]
+    let (n0, n1, f) = periodic_columns(v.len(), period, t);
+    (1.0 - f) * v[n0] + f * v[n1]
 }
 
 /// Taper properties of a well's rods (mass and volume per metre as `RodGrid` builds them).

@@ -256,10 +256,9 @@ fn periodic_at(values: &[f64], period: f64, t: f64) -> f64 {
     if n == 0 {
         return 0.0;
     }
-    let r = t.rem_euclid(period) / (period / n as f64);
-    let k = (r.floor() as usize).min(n - 1);
-    let f = (r - k as f64).clamp(0.0, 1.0);
-    values[k] + f * (values[(k + 1) % n] - values[k])
+    let (k, k1, f) = crate::diagnostic::periodic_columns(n, period, t);
+    let f = f.clamp(0.0, 1.0);
+    values[k] + f * (values[k1] - values[k])
 }
 
 impl Problem<'_> {

@@ -59,10 +59,7 @@ impl AxialCycle for CardLoading {
         let nt = d.n_t();
         let nx = d.x.len();
         let dt = d.period / nt as f64;
-        let r = t.rem_euclid(d.period) / dt;
-        let n0 = (r.floor() as usize).min(nt - 1);
-        let f = r - n0 as f64;
-        let n1 = (n0 + 1) % nt;
+        let (n0, n1, f) = rodwear_card::diagnostic::periodic_columns(nt, d.period, t);
         let col = |v: &[f64], i: usize, n: usize| v[i * nt + n];
         let lerp = |v: &[f64], i: usize| (1.0 - f) * col(v, i, n0) + f * col(v, i, n1);
         // Central difference at a column, then linear between columns.
